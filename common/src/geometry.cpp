@@ -1,0 +1,76 @@
+#include "planemap/common/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace planemap {
+
+double signedArea(const Vec2List& polygon) {
+  double a = 0.0;
+  const std::size_t n = polygon.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& p = polygon[i];
+    const Vec2& q = polygon[(i + 1) % n];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * a;
+}
+
+bool pointInPolygon(const Vec2List& polygon, const Vec2& p) {
+  bool inside = false;
+  const std::size_t n = polygon.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vec2& a = polygon[i];
+    const Vec2& b = polygon[j];
+    if ((a.y() > p.y()) != (b.y() > p.y())) {
+      const double x = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      if (p.x() < x) inside = !inside;
+    }
+  }
+  return inside;
+}
+
+template <typename V>
+static double segmentDistance(const V& p, const V& a, const V& b) {
+  const V ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+double distanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b) { return segmentDistance(p, a, b); }
+double distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) { return segmentDistance(p, a, b); }
+
+Isometry3 makePlaneFrame(const Vec3& normal, const Vec3& x_hint, const Vec3& origin) {
+  Vec3 z = normal.normalized();
+  if (z.z() < 0.0) z = -z;
+  Vec3 x = x_hint - x_hint.dot(z) * z;
+  if (x.norm() < 1e-9) {
+    x = Vec3::UnitX() - z.x() * z;
+    if (x.norm() < 1e-9) x = Vec3::UnitY() - z.y() * z;
+  }
+  x.normalize();
+  const Vec3 y = z.cross(x);
+  Isometry3 T = Isometry3::Identity();
+  T.linear().col(0) = x;
+  T.linear().col(1) = y;
+  T.linear().col(2) = z;
+  T.translation() = origin;
+  return T;
+}
+
+Vec3 ascentDirection(const Vec3& normal) {
+  Vec3 n = normal.normalized();
+  if (n.z() < 0.0) n = -n;
+  Vec3 up = Vec3::UnitZ() - n.z() * n;  // world z projected into the plane
+  const double len = up.norm();
+  if (len < 1e-6) return Vec3::Zero();
+  return up / len;
+}
+
+double inclinationRad(const Vec3& normal) {
+  const double c = std::abs(normal.normalized().z());
+  return std::acos(std::clamp(c, 0.0, 1.0));
+}
+
+}  // namespace planemap

@@ -1,0 +1,118 @@
+// planemap-scenes: writes a synthetic scene's point cloud (PCD and PLY) and ground truth (JSON).
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "planemap/version.hpp"
+#include "scene.hpp"
+
+namespace ps = planemap::scenes;
+
+namespace {
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "planemap-scenes: error: %s\n", message.c_str());
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Write a synthetic building scene as a point cloud with ground truth.\n"
+               "Outputs DIR/NAME.pcd (binary), DIR/NAME.ply (binary) and DIR/NAME.truth.json.",
+               "planemap-scenes"};
+  std::string scene_name, scene_file, out_dir = ".";
+  std::uint64_t seed = 1;
+  double density = -1.0, noise = -1.0;
+  bool list = false, version = false, quiet = false;
+  app.add_option("scene", scene_name, "built-in scene name (see --list)");
+  app.add_option("--scene-file", scene_file, "a scene description YAML instead of a built-in scene");
+  app.add_option("-o,--output-dir", out_dir, "folder for the outputs (must exist)")->capture_default_str();
+  app.add_option("--seed", seed, "random seed; the same seed gives the same bytes")->capture_default_str();
+  app.add_option("--density", density, "surface sampling density [points/m^2] (default: the scene's)");
+  app.add_option("--noise-m", noise, "Gaussian noise sigma [m] (default: the scene's)");
+  app.add_flag("--list", list, "list the built-in scenes and exit");
+  app.add_flag("-q,--quiet", quiet, "print nothing on success");
+  app.add_flag("--version", version, "print the version and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    return fail(e.what() + std::string(" (see --help)"));
+  }
+  if (version) {
+    std::printf("planemap-scenes %s\n", PLANEMAP_VERSION_STRING);
+    return 0;
+  }
+  if (list) {
+    for (const std::string& n : ps::builtinSceneNames()) {
+      std::string text;
+      ps::builtinSceneText(n, &text);
+      ps::Scene s;
+      const planemap::Status st = ps::parseScene(text, n, &s);
+      std::printf("%-14s %s\n", n.c_str(), st.ok() ? s.description.c_str() : st.message().c_str());
+    }
+    return 0;
+  }
+  std::string text, source;
+  if (!scene_file.empty()) {
+    std::ifstream in(scene_file);
+    if (!in) return fail("cannot read scene file '" + scene_file + "'");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+    source = scene_file;
+  } else if (scene_name.empty()) {
+    return fail("no scene given: name a built-in scene (--list) or pass --scene-file");
+  } else if (!ps::builtinSceneText(scene_name, &text)) {
+    std::string names;
+    for (const std::string& n : ps::builtinSceneNames()) names += (names.empty() ? "" : ", ") + n;
+    return fail("unknown scene '" + scene_name + "' (built-in: " + names + ")");
+  } else {
+    source = scene_name;
+  }
+  ps::Scene scene;
+  planemap::Status st = ps::parseScene(text, source, &scene);
+  if (!st.ok()) return fail(st.message());
+
+  ps::SampleConfig cfg;
+  cfg.seed = seed;
+  cfg.density_per_m2 = density < 0.0 && !app.count("--density") ? scene.density_per_m2 : density;
+  cfg.noise_m = !app.count("--noise-m") ? scene.noise_m : noise;
+  if (!(cfg.density_per_m2 > 0.0)) return fail("--density must be > 0 points/m^2 (got " + std::to_string(cfg.density_per_m2) + ")");
+  if (!(cfg.noise_m >= 0.0)) return fail("--noise-m must be >= 0 (got " + std::to_string(cfg.noise_m) + ")");
+  std::error_code ec;
+  if (!std::filesystem::is_directory(out_dir, ec)) return fail("output folder '" + out_dir + "' does not exist");
+
+  ps::GroundTruth truth;
+  st = ps::computeGroundTruth(scene, &truth);
+  if (!st.ok()) return fail(st.message());
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Eigen::Vector3f> points;
+  st = ps::sampleScene(scene, cfg, &points);
+  if (!st.ok()) return fail(st.message());
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+
+  const std::string base = (std::filesystem::path(out_dir) / scene.name).string();
+  const std::string pcd = base + ".pcd", ply = base + ".ply", json = base + ".truth.json";
+  st = ps::writePcdBinary(pcd, points);
+  if (st.ok()) st = ps::writePlyBinary(ply, points);
+  if (st.ok()) st = ps::writeTextFile(json, ps::groundTruthJson(scene, truth, cfg, points.size()));
+  if (!st.ok()) {
+    std::filesystem::remove(pcd, ec);
+    std::filesystem::remove(ply, ec);
+    return fail(st.message());
+  }
+  if (!quiet) {
+    std::printf("scene %s: %zu points (%.0f points/m^2, noise %.3f m, seed %llu) in %.0f ms; %zu planes, %zu connections, "
+                "%zu queries\n  %s\n  %s\n  %s\n",
+                scene.name.c_str(), points.size(), cfg.density_per_m2, cfg.noise_m,
+                static_cast<unsigned long long>(cfg.seed), ms, truth.planes.size(), truth.connections.size(),
+                scene.queries.size(), pcd.c_str(), ply.c_str(), json.c_str());
+  }
+  return 0;
+}

@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(PLANEMAP_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real point clouds (../shared/data)")
+
+function(planemap_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    PLANEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PLANEMAP_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    PLANEMAP_SHARED_DATA_DIR="${PLANEMAP_SHARED_DATA_DIR}")
+  planemap_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+planemap_add_test(test_map_io SOURCES test_map_io.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
+planemap_add_test(test_map_layout SOURCES test_map_layout.cpp LIBS planemap::common)
+planemap_add_test(test_geometry SOURCES test_geometry.cpp LIBS planemap::common)
+planemap_add_test(test_scenes SOURCES test_scenes.cpp LIBS planemap_scenes)
+
+# Command-line behaviour and the installed package, as a user meets them.
+add_test(NAME cli_scenes COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_scenes_cli.sh" $<TARGET_FILE:planemap-scenes>)
+add_test(NAME install_consumer COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh"
+         "${PROJECT_BINARY_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/consumer")
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)

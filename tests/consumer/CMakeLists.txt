@@ -1,0 +1,10 @@
+# A user's own project that uses an installed planemap through find_package.
+cmake_minimum_required(VERSION 3.20)
+project(planemap_consumer LANGUAGES C CXX)
+find_package(planemap 0.1 REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE planemap::common)
+if(TARGET planemap::runtime)
+  target_compile_definitions(consumer PRIVATE HAVE_RUNTIME=1)
+  target_link_libraries(consumer PRIVATE planemap::runtime)
+endif()
