@@ -14,7 +14,7 @@ stairs:
 walls:
   - {name: upper_wall, from: [20, 0], to: [20, 8], z_m: 1.5, height_m: 1.2, thickness_m: 0.2}
 boxes:
-  - {name: crate, min: [4, 6, -0.05], max: [5, 8, 1.0]}
+  - {name: crate, min: [4, 6, -0.05], max: [4.8, 7, 1.0]}
 queries:
   - {name: ground_to_upper, start: [2, 2, 0, 0], goal: [22, 12, 1.5, 90]}
   - {name: stairs_up, start: [2, 12, 0, 0], goal: [17, 10, 1.5, 0]}

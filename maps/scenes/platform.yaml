@@ -13,8 +13,8 @@ stairs:
 walls:
   - {name: divider, from: [15, 0], to: [15, 12], z_m: 0.0, height_m: 1.4, thickness_m: 0.3}
 boxes:
-  - {name: low_beam, min: [6, 9, 0.35], max: [9, 12, 0.6]}
-  - {name: crate, min: [24, 8, -0.05], max: [25.5, 9.5, 1.2]}
+  - {name: low_beam, min: [6, 9, 0.35], max: [6.3, 12, 0.6]}
+  - {name: crate, min: [24, 8, -0.05], max: [24.8, 9, 1.2]}
 queries:
   - {name: across_wall, start: [2, 5, 0, 0], goal: [28, 5, 0, 0]}
   - {name: onto_platform, start: [27, 10, 0, 180], goal: [14, 4, 1.6, 90]}

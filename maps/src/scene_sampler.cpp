@@ -43,7 +43,8 @@ class Random {
 };
 
 /// A solid that hides surface points inside it. Ramps and stairs also hide what lies on
-/// their far end face (the edge of the slab they climb to, which they abut).
+/// their far end face (the edge of the slab they climb to, which they abut) and under their
+/// bottom face (the floor they stand on).
 struct Solid {
   enum class Type { kBox, kPrism, kRamp, kStair } type = Type::kBox;
   OrientedBox box;
@@ -66,13 +67,13 @@ struct Solid {
         const Vec3 r = p - ramp->start;
         const double d = r.dot(yawDir(ramp->yaw_deg)), l = r.dot(lateralDir(ramp->yaw_deg));
         return d > margin && d < ramp->run_m + margin && std::abs(l) < ramp->width_m / 2 - margin &&
-               r.z() > margin && r.z() < ramp->rise_m * d / ramp->run_m - margin;
+               r.z() > -margin && r.z() < ramp->rise_m * d / ramp->run_m - margin;
       }
       case Type::kStair: {
         const Vec3 r = p - stair->start;
         const double d = r.dot(yawDir(stair->yaw_deg)), l = r.dot(lateralDir(stair->yaw_deg));
         return d > margin && d < stairLength(*stair) + margin && std::abs(l) < stair->width_m / 2 - margin &&
-               r.z() > margin && r.z() < stairTop(*stair, d) - margin;
+               r.z() > -margin && r.z() < stairTop(*stair, d) - margin;
       }
     }
     return false;

@@ -1,0 +1,52 @@
+# planemap::compiler — Alg. 1 of the paper, stage by stage — and the planemapc CLI.
+# Shared, so that its PCL, CGAL and OpenCV dependencies stay private to it.
+find_package(PCL 1.10 REQUIRED COMPONENTS common search kdtree filters features segmentation)
+find_package(CGAL REQUIRED)
+# OpenCV from Debian's per-module -dev packages, which ship no CMake config.
+find_path(PLANEMAP_OPENCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
+find_library(PLANEMAP_OPENCV_CORE opencv_core REQUIRED)
+find_library(PLANEMAP_OPENCV_IMGPROC opencv_imgproc REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 QUIET CONFIG)
+
+add_library(planemap_compiler SHARED
+  src/cloud_io.cpp
+  src/sha256.cpp
+  src/preanalyse.cpp
+  src/region_growing.cpp
+  src/plane_fit.cpp
+  src/classify_planes.cpp
+  src/boundary.cpp
+  src/connect.cpp
+  src/obstacle_points.cpp
+  src/rasterise.cpp
+  src/esdf.cpp
+  src/plane_graph.cpp
+  src/pipeline.cpp
+  src/config_yaml.cpp)
+add_library(planemap::compiler ALIAS planemap_compiler)
+set_target_properties(planemap_compiler PROPERTIES EXPORT_NAME compiler OUTPUT_NAME planemap_compiler)
+target_include_directories(planemap_compiler PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(planemap_compiler SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${PLANEMAP_OPENCV_INCLUDE_DIR})
+target_compile_definitions(planemap_compiler PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(planemap_compiler
+  PUBLIC planemap::common
+  PRIVATE ${PCL_LIBRARIES} CGAL::CGAL ${PLANEMAP_OPENCV_IMGPROC} ${PLANEMAP_OPENCV_CORE} yaml-cpp)
+planemap_set_warnings(planemap_compiler)
+
+add_executable(planemapc src/planemapc_main.cpp)
+target_link_libraries(planemapc PRIVATE planemap_compiler nlohmann_json::nlohmann_json)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(planemapc PRIVATE CLI11::CLI11)
+endif()
+set_target_properties(planemapc PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+planemap_set_warnings(planemapc)
+
+install(TARGETS planemap_compiler planemapc EXPORT planemapTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

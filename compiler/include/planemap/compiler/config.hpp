@@ -1,0 +1,90 @@
+#pragma once
+// Configuration of every compiler stage: one struct per stage, defaults in the struct,
+// units in the names. YAML reading and validation live in config_yaml.hpp alone.
+#include <string>
+
+namespace planemap::compiler {
+
+/// The robot the map is compiled for (what it can pass under and how far it keeps off).
+struct RobotConfig {
+  double height_m = 0.7;             ///< obstacles lower than this above a plane block it [m]
+  double safety_distance_m = 0.3;    ///< ESDF distance a vertex or edge path keeps from obstacles [m]
+};
+
+struct PreanalyseConfig {
+  double voxel_size_m = 0.05;        ///< voxel-grid downsampling leaf size [m]
+  int outlier_neighbours = 12;       ///< statistical outlier removal: neighbours per point
+  double outlier_stddev = 3.0;       ///< ... points beyond mean + this * stddev are dropped
+  int normal_neighbours = 16;        ///< neighbours for normal estimation (k nearest)
+};
+
+struct SegmentConfig {
+  double smoothness_deg = 6.0;       ///< region growing: max normal angle between neighbours [deg]
+  double curvature_threshold = 0.05; ///< points above this curvature do not seed growth
+  int neighbours = 20;               ///< neighbours considered per point
+  int min_cluster_points = 30;       ///< smaller clusters become clutter
+  double residual_m = 0.05;          ///< neighbours farther than this off the seed's tangent plane do not grow [m]
+  double layer_gap_m = 0.06;         ///< regions are split where their points leave a gap this wide along the normal [m]
+};
+
+struct ClassifyConfig {
+  double max_traversable_deg = 35.0;  ///< planes inclined up to this are traversable [deg]
+  double min_vertical_deg = 60.0;     ///< planes inclined at least this are vertical obstacles [deg]
+  double max_plane_rms_m = 0.05;      ///< segments fitting their plane worse than this are clutter [m]
+  double min_plane_area_m2 = 1.0;     ///< traversable planes smaller than this are clutter [m^2]
+  double floor_max_deg = 3.0;         ///< traversable planes flatter than this are floors, else ramps [deg]
+};
+
+struct StairConfig {
+  double max_tread_depth_m = 0.6;     ///< treads: horizontal segments at most this deep [m]
+  double min_riser_m = 0.05;          ///< height difference of adjacent treads, at least [m]
+  double max_riser_m = 0.25;          ///< ... and at most [m]
+  double max_tread_gap_m = 0.2;       ///< horizontal gap between adjacent treads, at most [m]
+  int min_treads = 3;                 ///< a flight has at least this many treads
+};
+
+struct MergeConfig {
+  double coplanar_angle_deg = 5.0;    ///< planes whose normals differ less than this ...
+  double coplanar_offset_m = 0.06;    ///< ... and whose offsets differ less than this ...
+  double adjacency_m = 0.15;          ///< ... and whose points come this close, are merged [m]
+  double max_slab_thickness_m = 0.45; ///< a plane with another this close above it ...
+  double thickness_cover = 0.5;       ///< ... covering this fraction of it, is a slab's underside
+};
+
+struct BoundaryConfig {
+  double expansion_m = 0.25;          ///< convex boundary pushed outward by this [m]
+};
+
+struct ConnectConfig {
+  double min_angle_deg = 4.0;         ///< planes closer to parallel than this do not connect [deg]
+  double min_length_m = 0.4;          ///< shorter connection lines are dropped [m]
+  double max_point_distance_m = 0.35; ///< a connection needs points of both planes this close to it [m]
+};
+
+struct GridConfig {
+  double resolution_m = 0.1;          ///< cell size [m]
+  int fill_holes_cells = 1;           ///< morphological closing radius for the Safe mask [cells]
+  double overlap_depth_m = 1.0;       ///< how far past a connection line Overlap is marked [m]
+  double alpha_m = 0.15;              ///< alpha-shape radius for vertical planes' boundaries [m]
+  double obstacle_floor_m = -0.05;    ///< obstacle points lower than this above a plane are ignored [m]
+};
+
+struct GraphConfig {
+  double vertex_step_m = 0.05;        ///< step when searching a feasible vertex along a line [m]
+};
+
+struct CompilerConfig {
+  std::string frame_id = "map";
+  RobotConfig robot;
+  PreanalyseConfig preanalyse;
+  SegmentConfig segment;
+  ClassifyConfig classify;
+  StairConfig stairs;
+  MergeConfig merge;
+  BoundaryConfig boundary;
+  ConnectConfig connect;
+  GridConfig grid;
+  GraphConfig graph;
+};
+
+}  // namespace planemap::compiler

@@ -1,0 +1,63 @@
+#pragma once
+// The stages of Alg. 1, each a function over plain data with its own config struct. No stage
+// reads files or knows the command line. The pipeline (pipeline.hpp) runs them in order.
+#include <vector>
+
+#include "planemap/common/map.hpp"
+#include "planemap/common/status.hpp"
+#include "planemap/compiler/cloud.hpp"
+#include "planemap/compiler/config.hpp"
+
+namespace planemap::compiler {
+
+/// Voxel downsampling, statistical outlier removal and normals (PCL).
+Status preanalyse(const PointCloud& in, const PreanalyseConfig& config, AnalysedCloud* out);
+
+/// Region growing on normals (PCL RegionGrowing).
+Status segmentRegions(const AnalysedCloud& cloud, const SegmentConfig& config, Segments* out);
+
+/// Fits a plane to every segment and sorts them into traversable, vertical and clutter.
+Status classifyPlanes(const AnalysedCloud& cloud, const Segments& segments, const ClassifyConfig& config,
+                      ClassifiedPlanes* out);
+
+/// Merges the treads (and risers) of each stair flight into one inclined stair plane.
+/// Returns the number of flights found.
+int mergeStairs(const AnalysedCloud& cloud, const StairConfig& stairs, const ClassifyConfig& classify,
+                ClassifiedPlanes* planes);
+
+/// Merges coplanar adjacent traversable planes; then drops slab undersides (of two close
+/// parallel planes the lower, when the upper covers it). Returns planes merged and dropped.
+struct MergeCounts {
+  int merged = 0;
+  int dropped_undersides = 0;
+};
+MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, const ClassifyConfig& classify,
+                        ClassifiedPlanes* planes);
+
+/// Places each traversable plane in its frame and computes its expanded convex boundary (CGAL).
+Status computeBoundaries(const AnalysedCloud& cloud, const std::vector<PlaneCandidate>& planes,
+                         const BoundaryConfig& config, std::vector<PlaneGeometry>* out);
+
+/// Connection lines from pairwise intersections of the planes' polygons.
+std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, const ConnectConfig& config);
+
+/// Obstacle points: alpha-shape boundaries of vertical planes (CGAL) and all clutter points.
+Status obstaclePoints(const AnalysedCloud& cloud, const ClassifiedPlanes& planes, const GridConfig& config,
+                      PointList* out);
+
+/// The state grid of every plane: Unknown, Safe, Interline, Overlap, Boundary, Occupied.
+Status rasterisePlanes(const std::vector<PlaneGeometry>& planes, const std::vector<Connection>& connections,
+                       const PointList& obstacles, const GridConfig& grid, const RobotConfig& robot,
+                       std::vector<PlaneGrid>* out);
+
+/// Exact signed Euclidean distance transform of a grid, with Unknown, Occupied and Boundary
+/// cells as obstacles; distances between cell centres [m], negative inside obstacles.
+void computeEsdf(PlaneGrid* grid);
+
+/// The plane graph: a feasible vertex per connection line, edges from in-plane grid search.
+struct GraphStats {
+  int connections_without_vertex = 0;
+};
+GraphStats buildPlaneGraph(Map* map, const GraphConfig& config, const RobotConfig& robot);
+
+}  // namespace planemap::compiler

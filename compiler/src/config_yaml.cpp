@@ -1,0 +1,223 @@
+// The YAML adapter of the compiler's configuration. A single table binds every dotted key to
+// its field, range and help text; loading, overrides, validation, serialisation and the
+// parameters page (docs/parameters.md, checked by a test) all read that table.
+#include "planemap/compiler/config_yaml.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <sstream>
+
+namespace planemap::compiler {
+namespace {
+
+struct Binding {
+  ParameterInfo info;
+  std::function<double*(CompilerConfig&)> real;
+  std::function<int*(CompilerConfig&)> integer;
+  std::function<std::string*(CompilerConfig&)> text;
+};
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::vector<Binding> bindings() {
+  std::vector<Binding> b;
+  const CompilerConfig d;
+  auto real = [&](const std::string& key, double def, double lo, double hi, std::function<double*(CompilerConfig&)> f,
+                  const std::string& help) {
+    b.push_back(Binding{{key, "float", num(def), lo, hi, help}, std::move(f), nullptr, nullptr});
+  };
+  auto integer = [&](const std::string& key, int def, int lo, int hi, std::function<int*(CompilerConfig&)> f,
+                     const std::string& help) {
+    b.push_back(Binding{{key, "int", std::to_string(def), double(lo), double(hi), help}, nullptr, std::move(f), nullptr});
+  };
+#define PM_REAL(key, field, lo, hi, help) \
+  real(key, d.field, lo, hi, [](CompilerConfig& c) { return &c.field; }, help)
+#define PM_INT(key, field, lo, hi, help) integer(key, d.field, lo, hi, [](CompilerConfig& c) { return &c.field; }, help)
+  b.push_back(Binding{{"frame_id", "string", d.frame_id, 0, 0, "name of the world frame written into the map"},
+                      nullptr, nullptr, [](CompilerConfig& c) { return &c.frame_id; }});
+  PM_REAL("robot.height_m", robot.height_m, 0.05, 5.0, "obstacles lower than this above a plane block it [m]");
+  PM_REAL("robot.safety_distance_m", robot.safety_distance_m, 0.0, 3.0, "distance graph vertices and edge paths keep from obstacles [m]");
+  PM_REAL("preanalyse.voxel_size_m", preanalyse.voxel_size_m, 0.005, 1.0, "voxel-grid downsampling leaf size [m]");
+  PM_INT("preanalyse.outlier_neighbours", preanalyse.outlier_neighbours, 0, 200, "statistical outlier removal neighbours (0 turns it off)");
+  PM_REAL("preanalyse.outlier_stddev", preanalyse.outlier_stddev, 0.1, 100.0, "points beyond mean + this * stddev of neighbour distance are dropped");
+  PM_INT("preanalyse.normal_neighbours", preanalyse.normal_neighbours, 3, 200, "neighbours for normal estimation");
+  PM_REAL("segment.smoothness_deg", segment.smoothness_deg, 0.1, 45.0, "region growing: largest normal angle between neighbours [deg]");
+  PM_REAL("segment.curvature_threshold", segment.curvature_threshold, 0.0, 1.0, "points above this curvature do not seed growth");
+  PM_INT("segment.neighbours", segment.neighbours, 3, 200, "region growing: neighbours per point");
+  PM_INT("segment.min_cluster_points", segment.min_cluster_points, 1, 1000000, "smaller clusters are clutter");
+  PM_REAL("segment.residual_m", segment.residual_m, 0.001, 1.0, "neighbours farther than this off the seed's tangent plane do not grow the region [m]");
+  PM_REAL("segment.layer_gap_m", segment.layer_gap_m, 0.005, 2.0, "regions are split where their points leave a gap this wide along the normal [m]");
+  PM_REAL("classify.max_traversable_deg", classify.max_traversable_deg, 0.0, 60.0, "planes inclined up to this are traversable [deg]");
+  PM_REAL("classify.min_vertical_deg", classify.min_vertical_deg, 30.0, 90.0, "planes inclined at least this are vertical obstacles [deg]");
+  PM_REAL("classify.max_plane_rms_m", classify.max_plane_rms_m, 0.001, 1.0, "segments fitting their plane worse than this are clutter [m]");
+  PM_REAL("classify.min_plane_area_m2", classify.min_plane_area_m2, 0.0, 1000.0, "traversable planes smaller than this are clutter [m^2]");
+  PM_REAL("classify.floor_max_deg", classify.floor_max_deg, 0.0, 30.0, "traversable planes flatter than this are floors, steeper ones ramps [deg]");
+  PM_REAL("stairs.max_tread_depth_m", stairs.max_tread_depth_m, 0.05, 3.0, "treads are level segments at most this deep [m]");
+  PM_REAL("stairs.min_riser_m", stairs.min_riser_m, 0.0, 1.0, "adjacent treads differ in height by at least this [m]");
+  PM_REAL("stairs.max_riser_m", stairs.max_riser_m, 0.01, 1.0, "... and by at most this [m]");
+  PM_REAL("stairs.max_tread_gap_m", stairs.max_tread_gap_m, 0.01, 2.0, "adjacent treads are at most this far apart horizontally [m]");
+  PM_INT("stairs.min_treads", stairs.min_treads, 2, 1000, "a stair flight has at least this many treads");
+  PM_REAL("merge.coplanar_angle_deg", merge.coplanar_angle_deg, 0.0, 45.0, "coplanar planes: normals within this [deg]");
+  PM_REAL("merge.coplanar_offset_m", merge.coplanar_offset_m, 0.0, 1.0, "coplanar planes: offsets within this [m]");
+  PM_REAL("merge.adjacency_m", merge.adjacency_m, 0.01, 5.0, "coplanar planes whose points come this close are merged [m]");
+  PM_REAL("merge.max_slab_thickness_m", merge.max_slab_thickness_m, 0.0, 5.0, "a plane with a parallel plane at most this far above ... [m]");
+  PM_REAL("merge.thickness_cover", merge.thickness_cover, 0.0, 1.0, "... covering this fraction of it is a slab's underside and dropped");
+  PM_REAL("boundary.expansion_m", boundary.expansion_m, 0.0, 5.0, "convex boundary pushed outward by this [m]");
+  PM_REAL("connect.min_angle_deg", connect.min_angle_deg, 0.1, 90.0, "planes closer to parallel than this do not connect [deg]");
+  PM_REAL("connect.min_length_m", connect.min_length_m, 0.0, 100.0, "shorter connection lines are dropped [m]");
+  PM_REAL("connect.max_point_distance_m", connect.max_point_distance_m, 0.01, 5.0, "a connection needs points of both planes this close to it [m]");
+  PM_REAL("grid.resolution_m", grid.resolution_m, 0.01, 2.0, "grid cell size [m]");
+  PM_INT("grid.fill_holes_cells", grid.fill_holes_cells, 0, 20, "morphological closing radius for the Safe mask [cells]");
+  PM_REAL("grid.overlap_depth_m", grid.overlap_depth_m, 0.0, 20.0, "Overlap is marked this far past a connection line [m]");
+  PM_REAL("grid.alpha_m", grid.alpha_m, 0.01, 10.0, "alpha-shape radius for vertical planes' boundaries [m]");
+  PM_REAL("grid.obstacle_floor_m", grid.obstacle_floor_m, -1.0, 1.0, "obstacle points lower than this above a plane are ignored [m]");
+  PM_REAL("graph.vertex_step_m", graph.vertex_step_m, 0.005, 1.0, "step when searching a feasible vertex along a line [m]");
+#undef PM_REAL
+#undef PM_INT
+  return b;
+}
+
+Status setValue(const Binding& b, const std::string& value, CompilerConfig* config) {
+  const std::string& key = b.info.key;
+  if (b.text) {
+    if (value.empty()) return Status(StatusCode::kInvalidArgument, "config " + key + " must not be empty");
+    *b.text(*config) = value;
+    return Status::Ok();
+  }
+  char* end = nullptr;
+  const double v = std::strtod(value.c_str(), &end);
+  if (value.empty() || end == value.c_str() || *end != '\0' || !std::isfinite(v)) {
+    return Status(StatusCode::kInvalidArgument, "config " + key + " = '" + value + "' is not a number");
+  }
+  if (v < b.info.min || v > b.info.max) {
+    return Status(StatusCode::kInvalidArgument, "config " + key + " = " + value + " is outside [" + num(b.info.min) +
+                                                    ", " + num(b.info.max) + "]");
+  }
+  if (b.integer) {
+    if (v != std::floor(v)) return Status(StatusCode::kInvalidArgument, "config " + key + " = " + value + " must be a whole number");
+    *b.integer(*config) = static_cast<int>(v);
+  } else {
+    *b.real(*config) = v;
+  }
+  return Status::Ok();
+}
+
+const Binding* find(const std::vector<Binding>& all, const std::string& key) {
+  for (const Binding& b : all) {
+    if (b.info.key == key) return &b;
+  }
+  return nullptr;
+}
+
+Status applyNode(const YAML::Node& node, const std::string& prefix, const std::vector<Binding>& all,
+                 CompilerConfig* config) {
+  if (!node.IsMap()) return Status(StatusCode::kInvalidArgument, "config " + (prefix.empty() ? "file" : prefix) + " must be a mapping");
+  for (const auto& kv : node) {
+    const std::string key = prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
+    if (kv.second.IsMap()) {
+      const Status s = applyNode(kv.second, key, all, config);
+      if (!s.ok()) return s;
+      continue;
+    }
+    const Binding* b = find(all, key);
+    if (!b) return Status(StatusCode::kInvalidArgument, "config has an unknown key '" + key + "'");
+    if (!kv.second.IsScalar()) return Status(StatusCode::kInvalidArgument, "config " + key + " must be a single value");
+    const Status s = setValue(*b, kv.second.as<std::string>(), config);
+    if (!s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+std::vector<ParameterInfo> compilerParameters() {
+  std::vector<ParameterInfo> out;
+  for (const Binding& b : bindings()) out.push_back(b.info);
+  return out;
+}
+
+Status applyConfigYaml(const std::string& yaml_text, const std::string& source, CompilerConfig* config) {
+  const auto all = bindings();
+  CompilerConfig next = *config;
+  try {
+    const YAML::Node root = YAML::Load(yaml_text);
+    if (root.IsNull()) return Status::Ok();
+    const Status s = applyNode(root, "", all, &next);
+    if (!s.ok()) return Status(s.code(), source + ": " + s.message());
+  } catch (const YAML::Exception& e) {
+    return Status(StatusCode::kBadFormat, source + ": YAML error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  const Status v = validateConfig(next);
+  if (!v.ok()) return Status(v.code(), source + ": " + v.message());
+  *config = next;
+  return Status::Ok();
+}
+
+Status applyConfigOverride(const std::string& assignment, CompilerConfig* config) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    return Status(StatusCode::kInvalidArgument, "--set '" + assignment + "' is not key=value");
+  }
+  const std::string key = assignment.substr(0, eq);
+  const auto all = bindings();
+  const Binding* b = find(all, key);
+  if (!b) return Status(StatusCode::kInvalidArgument, "--set: unknown config key '" + key + "'");
+  CompilerConfig next = *config;
+  Status s = setValue(*b, assignment.substr(eq + 1), &next);
+  if (!s.ok()) return s;
+  s = validateConfig(next);
+  if (!s.ok()) return s;
+  *config = next;
+  return Status::Ok();
+}
+
+Status validateConfig(const CompilerConfig& config) {
+  CompilerConfig copy = config;
+  for (const Binding& b : bindings()) {
+    if (b.text) continue;
+    const double v = b.real ? *b.real(copy) : *b.integer(copy);
+    if (!std::isfinite(v) || v < b.info.min || v > b.info.max) {
+      return Status(StatusCode::kInvalidArgument, "config " + b.info.key + " = " + num(v) + " is outside [" +
+                                                      num(b.info.min) + ", " + num(b.info.max) + "]");
+    }
+  }
+  if (config.stairs.min_riser_m >= config.stairs.max_riser_m) {
+    return Status(StatusCode::kInvalidArgument, "config stairs.min_riser_m must be below stairs.max_riser_m");
+  }
+  if (config.classify.max_traversable_deg >= config.classify.min_vertical_deg) {
+    return Status(StatusCode::kInvalidArgument, "config classify.max_traversable_deg must be below classify.min_vertical_deg");
+  }
+  return Status::Ok();
+}
+
+std::string configToYaml(const CompilerConfig& config) {
+  CompilerConfig copy = config;
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> groups;
+  std::vector<std::string> order;
+  std::ostringstream out;
+  for (const Binding& b : bindings()) {
+    const auto dot = b.info.key.find('.');
+    const std::string value = b.text ? *b.text(copy) : b.real ? num(*b.real(copy)) : std::to_string(*b.integer(copy));
+    if (dot == std::string::npos) {
+      out << b.info.key << ": " << value << "\n";
+      continue;
+    }
+    const std::string group = b.info.key.substr(0, dot);
+    if (!groups.count(group)) order.push_back(group);
+    groups[group].emplace_back(b.info.key.substr(dot + 1), value);
+  }
+  for (const std::string& g : order) {
+    out << g << ":\n";
+    for (const auto& [k, v] : groups[g]) out << "  " << k << ": " << v << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace planemap::compiler

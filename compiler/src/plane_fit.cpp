@@ -1,0 +1,103 @@
+#include "plane_fit.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "planemap/common/geometry.hpp"
+
+namespace planemap::compiler::detail {
+
+void fitPlane(const AnalysedCloud& cloud, PlaneCandidate* plane) {
+  Vec3 mean = Vec3::Zero();
+  for (int i : plane->indices) mean += cloud.points[static_cast<std::size_t>(i)].cast<double>();
+  mean /= static_cast<double>(std::max<std::size_t>(1, plane->indices.size()));
+  Mat3 cov = Mat3::Zero();
+  for (int i : plane->indices) {
+    const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  cov /= static_cast<double>(std::max<std::size_t>(1, plane->indices.size()));
+  Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);
+  Vec3 n = eig.eigenvectors().col(0);
+  if (n.z() < 0.0 || (n.z() == 0.0 && n.x() < 0.0)) n = -n;
+  plane->normal = n.normalized();
+  plane->centroid = mean;
+  plane->rms_m = std::sqrt(std::max(0.0, eig.eigenvalues()(0)));
+  plane->inclination_rad = inclinationRad(plane->normal);
+}
+
+double projectedArea(const AnalysedCloud& cloud, const PlaneCandidate& plane, double cell_m) {
+  const Isometry3 T = makePlaneFrame(plane.normal, Vec3::UnitX(), plane.centroid);
+  const Isometry3 inv = T.inverse();
+  std::unordered_set<std::int64_t> cells;
+  for (int i : plane.indices) {
+    const Vec3 q = inv * cloud.points[static_cast<std::size_t>(i)].cast<double>();
+    cells.insert(cellKey(cellIndex(q.x(), cell_m), cellIndex(q.y(), cell_m), 0));
+  }
+  return static_cast<double>(cells.size()) * cell_m * cell_m;
+}
+
+std::int64_t cellKey(int x, int y, int z) {
+  return (static_cast<std::int64_t>(x) & 0x1fffff) | ((static_cast<std::int64_t>(y) & 0x1fffff) << 21) |
+         ((static_cast<std::int64_t>(z) & 0x1fffff) << 42);
+}
+
+std::vector<std::pair<int, int>> adjacentLabels(const AnalysedCloud& cloud, const std::vector<int>& labels,
+                                                double cell_m) {
+  std::unordered_map<std::int64_t, std::vector<int>> cells;  // cell -> distinct labels in it
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    if (labels[i] < 0) continue;
+    const Point3f& p = cloud.points[i];
+    auto& v = cells[cellKey(cellIndex(p.x(), cell_m), cellIndex(p.y(), cell_m), cellIndex(p.z(), cell_m))];
+    if (std::find(v.begin(), v.end(), labels[i]) == v.end()) v.push_back(labels[i]);
+  }
+  std::unordered_set<std::int64_t> seen;
+  std::vector<std::pair<int, int>> pairs;
+  auto add = [&](int a, int b) {
+    if (a == b) return;
+    if (a > b) std::swap(a, b);
+    if (seen.insert((static_cast<std::int64_t>(a) << 32) | static_cast<std::uint32_t>(b)).second) pairs.emplace_back(a, b);
+  };
+  for (const auto& [key, labs] : cells) {
+    const int x = static_cast<int>((key << 43) >> 43);
+    const int y = static_cast<int>((key << 22) >> 43);
+    const int z = static_cast<int>((key << 1) >> 43);
+    for (std::size_t i = 0; i < labs.size(); ++i) {
+      for (std::size_t j = i + 1; j < labs.size(); ++j) add(labs[i], labs[j]);
+    }
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (!dx && !dy && !dz) continue;
+          const auto it = cells.find(cellKey(x + dx, y + dy, z + dz));
+          if (it == cells.end()) continue;
+          for (int a : labs) {
+            for (int b : it->second) add(a, b);
+          }
+        }
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+DisjointSets::DisjointSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+
+int DisjointSets::find(int i) {
+  while (parent_[static_cast<std::size_t>(i)] != i) {
+    parent_[static_cast<std::size_t>(i)] = parent_[static_cast<std::size_t>(parent_[static_cast<std::size_t>(i)])];
+    i = parent_[static_cast<std::size_t>(i)];
+  }
+  return i;
+}
+
+void DisjointSets::unite(int a, int b) {
+  a = find(a);
+  b = find(b);
+  if (a != b) parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+}
+
+}  // namespace planemap::compiler::detail

@@ -1,0 +1,39 @@
+#pragma once
+// Internal helpers of the plane stages: least-squares plane fits, projected areas and a
+// voxel hash for adjacency between point sets.
+#include <cstdint>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "planemap/compiler/cloud.hpp"
+
+namespace planemap::compiler::detail {
+
+/// Fits a plane to the points (PCA): normal (upward), centroid, rms and inclination.
+void fitPlane(const AnalysedCloud& cloud, PlaneCandidate* plane);
+
+/// Area covered by the points projected into the plane, counted on cells of `cell_m` [m^2].
+double projectedArea(const AnalysedCloud& cloud, const PlaneCandidate& plane, double cell_m);
+
+/// Integer key of a 3D cell.
+std::int64_t cellKey(int x, int y, int z);
+inline int cellIndex(double v, double cell) { return static_cast<int>(std::floor(v / cell)); }
+
+/// Pairs of labels whose points come within about `cell_m` of each other.
+/// labels[i] is the label of point i or -1.
+std::vector<std::pair<int, int>> adjacentLabels(const AnalysedCloud& cloud, const std::vector<int>& labels,
+                                                double cell_m);
+
+/// Union-find over n items.
+class DisjointSets {
+ public:
+  explicit DisjointSets(std::size_t n);
+  int find(int i);
+  void unite(int a, int b);
+
+ private:
+  std::vector<int> parent_;
+};
+
+}  // namespace planemap::compiler::detail

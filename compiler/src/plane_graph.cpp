@@ -1,0 +1,106 @@
+// The plane graph (Sec. III): a vertex on each connection line, at its midpoint or else the
+// feasible point nearest to it in both planes; edges from in-plane Dijkstra searches on the
+// grid between the vertices of each plane, weighted by path length.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "planemap/compiler/stages.hpp"
+
+namespace planemap::compiler {
+namespace {
+
+/// ESDF of the cell under world point x in plane p; -inf outside the grid.
+double esdfAt(const Plane& p, const Vec3& x) {
+  const Vec3 q = p.world_from_plane.inverse() * x;
+  int r, c;
+  if (!p.grid.cellOf(q.head<2>(), &r, &c)) return -std::numeric_limits<double>::infinity();
+  return p.grid.esdf_m[p.grid.index(r, c)];
+}
+
+/// Shortest 8-connected path lengths [m] from one cell to all cells with ESDF >= clearance.
+std::vector<double> dijkstra(const PlaneGrid& g, int start, double clearance) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> dist(g.size(), inf);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  dist[static_cast<std::size_t>(start)] = 0.0;
+  open.emplace(0.0, start);
+  const int dr[8] = {-1, 1, 0, 0, -1, -1, 1, 1}, dc[8] = {0, 0, -1, 1, -1, 1, -1, 1};
+  const double step[8] = {1, 1, 1, 1, M_SQRT2, M_SQRT2, M_SQRT2, M_SQRT2};
+  while (!open.empty()) {
+    const auto [d, cell] = open.top();
+    open.pop();
+    if (d > dist[static_cast<std::size_t>(cell)]) continue;
+    const int r = cell / g.cols, c = cell % g.cols;
+    for (int k = 0; k < 8; ++k) {
+      const int rr = r + dr[k], cc = c + dc[k];
+      if (rr < 0 || cc < 0 || rr >= g.rows || cc >= g.cols) continue;
+      const int n = rr * g.cols + cc;
+      if (g.esdf_m[static_cast<std::size_t>(n)] < clearance) continue;
+      const double nd = d + step[k] * g.resolution_m;
+      if (nd < dist[static_cast<std::size_t>(n)]) {
+        dist[static_cast<std::size_t>(n)] = nd;
+        open.emplace(nd, n);
+      }
+    }
+  }
+  return dist;
+}
+
+}  // namespace
+
+GraphStats buildPlaneGraph(Map* map, const GraphConfig& config, const RobotConfig& robot) {
+  GraphStats stats;
+  map->vertices.clear();
+  map->edges.clear();
+  const double clearance = robot.safety_distance_m;
+  for (std::size_t ci = 0; ci < map->connections.size(); ++ci) {
+    const Connection& con = map->connections[ci];
+    const Plane& a = map->planes[static_cast<std::size_t>(con.plane_a)];
+    const Plane& b = map->planes[static_cast<std::size_t>(con.plane_b)];
+    const Vec3 mid = 0.5 * (con.endpoint0 + con.endpoint1);
+    const Vec3 dir = con.endpoint1 - con.endpoint0;
+    const double half = 0.5 * dir.norm();
+    const Vec3 u = dir.normalized();
+    bool found = false;
+    for (double s = 0.0; s <= half + 1e-9 && !found; s += config.vertex_step_m) {
+      for (double sign : {1.0, -1.0}) {
+        const Vec3 x = mid + sign * s * u;
+        if (esdfAt(a, x) >= clearance && esdfAt(b, x) >= clearance) {
+          map->vertices.push_back(GraphVertex{static_cast<int>(ci), x});
+          found = true;
+          break;
+        }
+        if (s == 0.0) break;
+      }
+    }
+    if (!found) ++stats.connections_without_vertex;
+  }
+  for (std::size_t pi = 0; pi < map->planes.size(); ++pi) {
+    const Plane& p = map->planes[pi];
+    std::vector<int> verts;
+    std::vector<int> cells;
+    for (std::size_t vi = 0; vi < map->vertices.size(); ++vi) {
+      const Connection& con = map->connections[static_cast<std::size_t>(map->vertices[vi].connection)];
+      if (con.plane_a != static_cast<int>(pi) && con.plane_b != static_cast<int>(pi)) continue;
+      const Vec3 q = p.world_from_plane.inverse() * map->vertices[vi].position;
+      int r, c;
+      if (!p.grid.cellOf(q.head<2>(), &r, &c)) continue;
+      verts.push_back(static_cast<int>(vi));
+      cells.push_back(static_cast<int>(p.grid.index(r, c)));
+    }
+    for (std::size_t i = 0; i < verts.size(); ++i) {
+      if (i + 1 == verts.size()) break;
+      const std::vector<double> dist = dijkstra(p.grid, cells[i], clearance);
+      for (std::size_t j = i + 1; j < verts.size(); ++j) {
+        const double d = dist[static_cast<std::size_t>(cells[j])];
+        if (std::isfinite(d)) map->edges.push_back(GraphEdge{verts[i], verts[j], static_cast<int>(pi), d});
+      }
+    }
+  }
+  return stats;
+}
+
+}  // namespace planemap::compiler

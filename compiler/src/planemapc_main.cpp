@@ -1,0 +1,175 @@
+// planemapc: compile building point clouds into plane-graph maps; inspect and validate maps.
+// Thin: parse flags, build a config, call the library, print.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "planemap/common/map_io.hpp"
+#include "planemap/common/map_layout.hpp"
+#include "planemap/compiler/config_yaml.hpp"
+#include "planemap/compiler/pipeline.hpp"
+#include "planemap/version.hpp"
+
+namespace pc = planemap::compiler;
+using planemap::Status;
+
+namespace {
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "planemapc: error: %s\n", message.c_str());
+  return 1;
+}
+
+double safeAreaM2(const planemap::Plane& p) {
+  std::size_t safe = 0;
+  for (std::uint8_t s : p.grid.states) safe += s == static_cast<std::uint8_t>(planemap::CellState::kSafe) ? 1 : 0;
+  return static_cast<double>(safe) * p.grid.resolution_m * p.grid.resolution_m;
+}
+
+nlohmann::json vec3(const planemap::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+int runBuild(const std::vector<std::string>& inputs, const std::string& output, const std::string& config_file,
+             const std::vector<std::string>& sets, bool verbose, bool quiet) {
+  pc::CompilerConfig config;
+  if (!config_file.empty()) {
+    std::ifstream in(config_file);
+    if (!in) return fail("cannot read config file '" + config_file + "'");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const Status s = pc::applyConfigYaml(ss.str(), config_file, &config);
+    if (!s.ok()) return fail(s.message());
+  }
+  for (const std::string& a : sets) {
+    const Status s = pc::applyConfigOverride(a, &config);
+    if (!s.ok()) return fail(s.message());
+  }
+  if (verbose) std::printf("config:\n%s", pc::configToYaml(config).c_str());
+  const bool tty = ::isatty(STDOUT_FILENO);
+  auto on_stage = [&](const pc::StageReport& r) {
+    if (quiet) return;
+    std::printf("%s%-11s [%8.1f ms] %s\n", tty ? "\r\033[K" : "", r.name.c_str(), r.ms, r.summary.c_str());
+    std::fflush(stdout);
+  };
+  planemap::Map map;
+  pc::CompileReport report;
+  Status s = pc::compileFiles(inputs, config, &map, &report, on_stage);
+  if (!s.ok()) return fail(s.message());
+  s = planemap::writeMap(map, output);
+  if (!s.ok()) return fail(s.message());
+  planemap::MapFileSizes sizes;
+  if (!quiet && planemap::mapFileSizes(output, &sizes).ok()) {
+    std::printf("wrote %s: %zu planes, %zu connections, %zu vertices, %zu edges, %.1f KB in %.0f ms\n", output.c_str(),
+                map.planes.size(), map.connections.size(), map.vertices.size(), map.edges.size(), sizes.total / 1024.0,
+                report.total_ms);
+  }
+  return 0;
+}
+
+int runInspect(const std::string& path, bool json) {
+  planemap::Map map;
+  Status s = planemap::readMap(path, &map);
+  if (!s.ok()) return fail(s.message());
+  planemap::MapFileSizes sizes;
+  s = planemap::mapFileSizes(path, &sizes);
+  if (!s.ok()) return fail(s.message());
+  nlohmann::json j;
+  j["file"] = path;
+  j["frame_id"] = map.meta.frame_id;
+  j["compiler_version"] = map.meta.compiler_version;
+  j["input_sha256"] = map.meta.input_sha256;
+  j["planes"] = nlohmann::json::array();
+  for (const planemap::Plane& p : map.planes) {
+    nlohmann::json jp;
+    jp["id"] = p.id;
+    jp["kind"] = planemap::toString(p.kind);
+    jp["normal"] = vec3(p.normal());
+    jp["offset"] = p.offset();
+    jp["inclination_deg"] = p.inclination_rad * 180.0 / M_PI;
+    jp["area_m2"] = safeAreaM2(p);
+    jp["polygon_world"] = nlohmann::json::array();
+    for (const planemap::Vec2& v : p.polygon) jp["polygon_world"].push_back(vec3(p.world_from_plane * planemap::Vec3(v.x(), v.y(), 0.0)));
+    jp["grid"] = {{"rows", p.grid.rows}, {"cols", p.grid.cols}, {"resolution_m", p.grid.resolution_m}};
+    j["planes"].push_back(jp);
+  }
+  j["connections"] = nlohmann::json::array();
+  for (const planemap::Connection& c : map.connections) {
+    j["connections"].push_back({{"planes", {c.plane_a, c.plane_b}}, {"endpoints", {vec3(c.endpoint0), vec3(c.endpoint1)}}});
+  }
+  nlohmann::json vertices = nlohmann::json::array(), edges = nlohmann::json::array();
+  for (const planemap::GraphVertex& v : map.vertices) vertices.push_back({{"connection", v.connection}, {"position", vec3(v.position)}});
+  for (const planemap::GraphEdge& e : map.edges) {
+    edges.push_back({{"vertices", {e.vertex_a, e.vertex_b}}, {"plane", e.plane}, {"cost_m", e.cost_m}});
+  }
+  j["graph"] = {{"vertices", vertices}, {"edges", edges}};
+  j["bytes"] = {{"planes", sizes.planes}, {"connections", sizes.connections}, {"graph", sizes.graph}, {"total", sizes.total}};
+  if (json) {
+    std::printf("%s\n", j.dump(1).c_str());
+    return 0;
+  }
+  std::printf("%s: %zu planes, %zu connections, %zu vertices, %zu edges, %.1f KB (planes %.1f KB)\n", path.c_str(),
+              map.planes.size(), map.connections.size(), map.vertices.size(), map.edges.size(), sizes.total / 1024.0,
+              sizes.planes / 1024.0);
+  for (const planemap::Plane& p : map.planes) {
+    const planemap::Vec3 n = p.normal();
+    std::printf("  plane %2d  %-5s  incl %5.1f deg  normal (%6.3f %6.3f %6.3f)  offset %7.3f m  safe %7.1f m^2  grid %dx%d\n",
+                p.id, planemap::toString(p.kind), p.inclination_rad * 180.0 / M_PI, n.x(), n.y(), n.z(), p.offset(),
+                safeAreaM2(p), p.grid.rows, p.grid.cols);
+  }
+  for (std::size_t i = 0; i < map.connections.size(); ++i) {
+    const planemap::Connection& c = map.connections[i];
+    std::printf("  connection %2zu  planes %d-%d  length %.2f m\n", i, c.plane_a, c.plane_b, (c.endpoint1 - c.endpoint0).norm());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"planemapc: compile building point clouds into plane-graph maps (.pmap)", "planemapc"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+
+  std::vector<std::string> inputs, sets;
+  std::string output, config_file, map_path;
+  bool verbose = false, quiet = false, json = false;
+  CLI::App* build = app.add_subcommand("build", "compile clouds (.pcd .ply .xyz .txt .csv) into one map");
+  build->add_option("inputs", inputs, "input clouds, merged into one")->required();
+  build->add_option("-o,--output", output, "output map file (.pmap)")->required();
+  build->add_option("--config", config_file, "YAML config (see docs/parameters.md)");
+  build->add_option("--set", sets, "override one parameter: key=value (repeatable)");
+  build->add_flag("-v,--verbose", verbose, "print the config used");
+  build->add_flag("-q,--quiet", quiet, "print nothing on success");
+  build->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+
+  CLI::App* inspect = app.add_subcommand("inspect", "summarise a map (planes, connections, graph, bytes)");
+  inspect->add_option("map", map_path, "map file")->required();
+  inspect->add_flag("--json", json, "print JSON");
+  inspect->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+
+  CLI::App* validate = app.add_subcommand("validate", "check a map file; exit 0 if it is good");
+  validate->add_option("map", map_path, "map file")->required();
+  validate->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    return fail(e.what() + std::string(" (see --help)"));
+  }
+  if (build->parsed()) return runBuild(inputs, output, config_file, sets, verbose, quiet);
+  if (inspect->parsed()) return runInspect(map_path, json);
+  if (validate->parsed()) {
+    planemap::Map map;
+    const Status s = planemap::readMap(map_path, &map);
+    if (!s.ok()) return fail(s.message());
+    std::printf("%s: valid planemap map v%d.%d, %zu planes\n", map_path.c_str(), planemap::kFormatVersionMajor,
+                planemap::kFormatVersionMinor, map.planes.size());
+    return 0;
+  }
+  return 1;
+}

@@ -1,0 +1,127 @@
+// Stage SetGridmap / SetOverlap / SetOccupied: every plane's state grid in its own frame.
+//   Safe       cells with a point of the plane (small holes closed, OpenCV morphology)
+//   Occupied   cells under an obstacle point between obstacle_floor_m and the robot's height
+//   Interline  cells on a connection line of the plane
+//   Overlap    cells past a connection line inside the other plane's boundary
+//   Boundary   Overlap cells next to Safe ones (the sides of a ramp or stair, not its line)
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+#include "planemap/common/geometry.hpp"
+#include "planemap/compiler/stages.hpp"
+
+namespace planemap::compiler {
+namespace {
+
+constexpr int kPadCells = 3;
+
+std::uint8_t u8(CellState s) { return static_cast<std::uint8_t>(s); }
+
+}  // namespace
+
+Status rasterisePlanes(const std::vector<PlaneGeometry>& planes, const std::vector<Connection>& connections,
+                       const PointList& obstacles, const GridConfig& config, const RobotConfig& robot,
+                       std::vector<PlaneGrid>* out) {
+  out->clear();
+  const double res = config.resolution_m;
+  for (std::size_t pi = 0; pi < planes.size(); ++pi) {
+    const PlaneGeometry& P = planes[pi];
+    PlaneGrid g;
+    g.resolution_m = res;
+    Eigen::AlignedBox2d box;
+    for (const Vec2& v : P.polygon) box.extend(v);
+    g.origin_m = Vec2(std::floor(box.min().x() / res) - kPadCells, std::floor(box.min().y() / res) - kPadCells) * res;
+    g.cols = static_cast<int>(std::ceil((box.max().x() - g.origin_m.x()) / res)) + kPadCells;
+    g.rows = static_cast<int>(std::ceil((box.max().y() - g.origin_m.y()) / res)) + kPadCells;
+    if (static_cast<double>(g.rows) * g.cols > 4.0e7) {
+      return Status(StatusCode::kInvalidArgument, "rasterise: plane " + std::to_string(pi) + " needs a grid of " +
+                                                      std::to_string(g.rows) + " x " + std::to_string(g.cols) +
+                                                      " cells; raise grid.resolution_m");
+    }
+    g.states.assign(g.size(), u8(CellState::kUnknown));
+
+    // Safe: cells with points, small holes closed, kept inside the boundary.
+    cv::Mat safe(g.rows, g.cols, CV_8U, cv::Scalar(0));
+    for (const Vec2& p : P.points2d) {
+      int r, c;
+      if (g.cellOf(p, &r, &c)) safe.at<std::uint8_t>(r, c) = 255;
+    }
+    if (config.fill_holes_cells > 0) {
+      const int k = 2 * config.fill_holes_cells + 1;
+      cv::morphologyEx(safe, safe, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+    }
+    for (int r = 0; r < g.rows; ++r) {
+      for (int c = 0; c < g.cols; ++c) {
+        if (safe.at<std::uint8_t>(r, c) && pointInPolygon(P.polygon, g.cellCenter(r, c))) {
+          g.states[g.index(r, c)] = u8(CellState::kSafe);
+        }
+      }
+    }
+    // Occupied: obstacles from just below the plane up to the robot's height.
+    const Isometry3 inv = P.world_from_plane.inverse();
+    for (const Point3f& o : obstacles) {
+      const Vec3 q = inv * o.cast<double>();
+      if (q.z() < config.obstacle_floor_m || q.z() > robot.height_m) continue;
+      int r, c;
+      if (g.cellOf(q.head<2>(), &r, &c)) g.states[g.index(r, c)] = u8(CellState::kOccupied);
+    }
+    // Interline and Overlap, per connection of this plane.
+    for (const Connection& con : connections) {
+      if (con.plane_a != static_cast<int>(pi) && con.plane_b != static_cast<int>(pi)) continue;
+      const PlaneGeometry& other = planes[static_cast<std::size_t>(con.plane_a == static_cast<int>(pi) ? con.plane_b : con.plane_a)];
+      const Vec2 a = (inv * con.endpoint0).head<2>(), b = (inv * con.endpoint1).head<2>();
+      Vec2List other_poly;
+      for (const Vec2& v : other.polygon) {
+        other_poly.push_back((inv * (other.world_from_plane * Vec3(v.x(), v.y(), 0.0))).head<2>());
+      }
+      if (signedArea(other_poly) < 0) std::reverse(other_poly.begin(), other_poly.end());
+      const Vec2 dir = (b - a).normalized();
+      const Vec2 nrm(-dir.y(), dir.x());
+      const double len = (b - a).norm();
+      // The other plane lies on the side of the line where its points near the line are.
+      long votes = 0;
+      for (const Vec2& v : other.points2d) {
+        const Vec2 q = (inv * (other.world_from_plane * Vec3(v.x(), v.y(), 0.0))).head<2>();
+        const double along = dir.dot(q - a), across = nrm.dot(q - a);
+        if (along < 0 || along > len || std::abs(across) > config.overlap_depth_m) continue;
+        votes += across > 0 ? 1 : -1;
+      }
+      const double other_side = votes >= 0 ? 1.0 : -1.0;
+      for (int r = 0; r < g.rows; ++r) {
+        for (int c = 0; c < g.cols; ++c) {
+          std::uint8_t& s = g.states[g.index(r, c)];
+          if (s == u8(CellState::kOccupied)) continue;
+          const Vec2 x = g.cellCenter(r, c);
+          if (distanceToSegment(x, a, b) <= 0.75 * res) {
+            s = u8(CellState::kInterline);
+            continue;
+          }
+          if (s == u8(CellState::kInterline)) continue;
+          const double side = other_side * nrm.dot(x - a);
+          if (side > 0.0 && side <= config.overlap_depth_m && pointInPolygon(other_poly, x)) s = u8(CellState::kOverlap);
+        }
+      }
+    }
+    // Boundary: Overlap cells 4-adjacent to Safe cells.
+    std::vector<std::uint8_t> states = g.states;
+    for (int r = 0; r < g.rows; ++r) {
+      for (int c = 0; c < g.cols; ++c) {
+        if (g.states[g.index(r, c)] != u8(CellState::kOverlap)) continue;
+        const int dr[4] = {-1, 1, 0, 0}, dc[4] = {0, 0, -1, 1};
+        for (int k = 0; k < 4; ++k) {
+          const int rr = r + dr[k], cc = c + dc[k];
+          if (rr >= 0 && cc >= 0 && rr < g.rows && cc < g.cols && g.states[g.index(rr, cc)] == u8(CellState::kSafe)) {
+            states[g.index(r, c)] = u8(CellState::kBoundary);
+            break;
+          }
+        }
+      }
+    }
+    g.states.swap(states);
+    out->push_back(std::move(g));
+  }
+  return Status::Ok();
+}
+
+}  // namespace planemap::compiler
