@@ -25,3 +25,8 @@ add_test(NAME cli_scenes COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_scen
 add_test(NAME install_consumer COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh"
          "${PROJECT_BINARY_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/consumer")
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+
+if(TARGET planemap_compiler)
+  planemap_add_test(test_compiler_scenes SOURCES test_compiler_scenes.cpp scene_truth.cpp
+                    LIBS planemap::compiler planemap_scenes)
+endif()

@@ -2,8 +2,11 @@
 // into one inclined plane, coplanar adjacent planes merged, slab undersides dropped.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <map>
+#include <random>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -54,11 +57,31 @@ double minorHorizontalExtent(const AnalysedCloud& cloud, const std::vector<int>&
   return hi - lo;
 }
 
+/// Width of a plane: the 5th to 95th percentile spread of its points along their minor
+/// in-plane axis [m].
+double planeWidth(const AnalysedCloud& cloud, const PlaneCandidate& p) {
+  const Isometry3 inv = makePlaneFrame(p.normal, Vec3::UnitX(), p.centroid).inverse();
+  std::vector<Eigen::Vector2d> q;
+  q.reserve(p.indices.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (int i : p.indices) {
+    q.push_back((inv * cloud.points[static_cast<std::size_t>(i)].cast<double>()).head<2>());
+    cov += q.back() * q.back().transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const Eigen::Vector2d minor = eig.eigenvectors().col(0);
+  std::vector<double> s;
+  s.reserve(q.size());
+  for (const auto& v : q) s.push_back(minor.dot(v));
+  std::sort(s.begin(), s.end());
+  return s[s.size() * 95 / 100] - s[s.size() * 5 / 100];
+}
+
 /// Moves clutter points that lie on a traversable plane into it: points within the plane's
 /// footprint grown by `reach_cells` cells and within `tolerance` of the plane, each to the
-/// nearest such plane. Stairs take points only inside their footprint.
+/// nearest such plane.
 void absorbClutter(const AnalysedCloud& cloud, double floor_tol_m, double stair_tol_m, int reach_cells,
-                   ClassifiedPlanes* planes) {
+                   int stair_reach_cells, ClassifiedPlanes* planes) {
   if (planes->clutter.empty() || planes->traversable.empty()) return;
   struct Footprint {
     Isometry3 inv;
@@ -69,7 +92,7 @@ void absorbClutter(const AnalysedCloud& cloud, double floor_tol_m, double stair_
   for (const PlaneCandidate& p : planes->traversable) {
     Footprint f{makePlaneFrame(p.normal, Vec3::UnitX(), p.centroid).inverse(), {},
                 p.kind == PlaneKind::kStair ? stair_tol_m : floor_tol_m};
-    const int reach = p.kind == PlaneKind::kStair ? 0 : reach_cells;
+    const int reach = p.kind == PlaneKind::kStair ? stair_reach_cells : reach_cells;
     for (int i : p.indices) {
       const Vec3 q = f.inv * cloud.points[static_cast<std::size_t>(i)].cast<double>();
       const int cx = cellIndex(q.x(), kAreaCellM), cy = cellIndex(q.y(), kAreaCellM);
@@ -97,6 +120,238 @@ void absorbClutter(const AnalysedCloud& cloud, double floor_tol_m, double stair_
   }
   for (PlaneCandidate& p : planes->traversable) std::sort(p.indices.begin(), p.indices.end());
   planes->clutter.swap(rest);
+}
+
+/// True if some point of b lies within about 0.1 m of a point of a.
+bool touches(const AnalysedCloud& cloud, const std::vector<int>& a, const std::vector<int>& b) {
+  const double rc = 0.1;
+  std::unordered_set<std::int64_t> near;
+  for (int i : a) {
+    const Point3f& q = cloud.points[static_cast<std::size_t>(i)];
+    near.insert(cellKey(cellIndex(q.x(), rc), cellIndex(q.y(), rc), cellIndex(q.z(), rc)));
+  }
+  for (int i : b) {
+    const Point3f& q = cloud.points[static_cast<std::size_t>(i)];
+    const int cx = cellIndex(q.x(), rc), cy = cellIndex(q.y(), rc), cz = cellIndex(q.z(), rc);
+    for (int d = 0; d < 27; ++d) {
+      if (near.count(cellKey(cx + d % 3 - 1, cy + (d / 3) % 3 - 1, cz + d / 9 - 1))) return true;
+    }
+  }
+  return false;
+}
+
+/// Risers: the points of low vertical segments touching the flight that lie within the
+/// flight's band (its lateral and ascent extent, within max_riser_m of its plane) join it.
+/// A slab edge the flight arrives at only gives up the part behind the flight.
+void absorbRisers(const AnalysedCloud& cloud, const StairConfig& config, PlaneCandidate* stair,
+                  std::vector<PlaneCandidate>* vertical, std::vector<bool>* removed) {
+  detail::fitPlane(cloud, stair);
+  const Vec3 ascent = ascentDirection(stair->normal);
+  const Vec3 lateral = stair->normal.cross(ascent);
+  double alo = 1e300, ahi = -1e300, llo = 1e300, lhi = -1e300;
+  for (int i : stair->indices) {
+    const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - stair->centroid;
+    alo = std::min(alo, ascent.dot(d)), ahi = std::max(ahi, ascent.dot(d));
+    llo = std::min(llo, lateral.dot(d)), lhi = std::max(lhi, lateral.dot(d));
+  }
+  for (std::size_t v = 0; v < vertical->size(); ++v) {
+    if ((*removed)[v]) continue;
+    PlaneCandidate& p = (*vertical)[v];
+    float zlo = 1e30f, zhi = -1e30f;
+    for (int i : p.indices) {
+      zlo = std::min(zlo, cloud.points[static_cast<std::size_t>(i)].z());
+      zhi = std::max(zhi, cloud.points[static_cast<std::size_t>(i)].z());
+    }
+    if (zhi - zlo > config.max_riser_m + 0.1) continue;
+    if (!touches(cloud, stair->indices, p.indices)) continue;
+    std::vector<int> rest;
+    for (int i : p.indices) {
+      const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - stair->centroid;
+      const double a = ascent.dot(d), l = lateral.dot(d), h = stair->normal.dot(d);
+      if (a >= alo - 0.1 && a <= ahi + 0.1 && l >= llo - 0.05 && l <= lhi + 0.05 && std::abs(h) <= config.max_riser_m) {
+        stair->indices.push_back(i);
+      } else {
+        rest.push_back(i);
+      }
+    }
+    p.indices.swap(rest);
+    if (p.indices.size() < 10) (*removed)[v] = true;
+  }
+}
+
+/// Keeps the contiguous run of 0.1 m bins along `axis` around the fullest one whose counts
+/// reach `fraction` of it.
+void trimAlong(const AnalysedCloud& cloud, const Vec3& axis, double fraction, PlaneCandidate* p) {
+  const double bin = 0.1;
+  std::map<int, int> counts;
+  for (int i : p->indices) {
+    counts[cellIndex(axis.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>() - p->centroid), bin)]++;
+  }
+  if (counts.empty()) return;
+  int peak = counts.begin()->first, best = 0;
+  for (const auto& [b, c] : counts) {
+    if (c > best) best = c, peak = b;
+  }
+  const int floor_count = std::max(1, static_cast<int>(fraction * best));
+  int lo = peak, hi = peak;
+  while (counts.count(lo - 1) && counts[lo - 1] >= floor_count) --lo;
+  while (counts.count(hi + 1) && counts[hi + 1] >= floor_count) ++hi;
+  std::vector<int> kept;
+  for (int i : p->indices) {
+    const int b = cellIndex(axis.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>() - p->centroid), bin);
+    if (b >= lo && b <= hi) kept.push_back(i);
+  }
+  p->indices.swap(kept);
+}
+
+/// Keeps the flight's own width: drops strips such as the edge of the slab a flight arrives
+/// at, which lie close to the flight's plane but run sideways.
+void trimLaterally(const AnalysedCloud& cloud, PlaneCandidate* p) {
+  detail::fitPlane(cloud, p);
+  const Vec3 ascent = ascentDirection(p->normal);
+  if (ascent.isZero()) return;
+  trimAlong(cloud, p->normal.cross(ascent), 0.3, p);
+}
+
+/// Fraction of the flight's bounding rectangle (ascent x lateral) that its points cover.
+double fillRatio(const AnalysedCloud& cloud, const PlaneCandidate& p) {
+  const Vec3 ascent = ascentDirection(p.normal);
+  if (ascent.isZero()) return 0.0;
+  const Vec3 lateral = p.normal.cross(ascent);
+  double alo = 1e300, ahi = -1e300, llo = 1e300, lhi = -1e300;
+  for (int i : p.indices) {
+    const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - p.centroid;
+    alo = std::min(alo, ascent.dot(d)), ahi = std::max(ahi, ascent.dot(d));
+    llo = std::min(llo, lateral.dot(d)), lhi = std::max(lhi, lateral.dot(d));
+  }
+  const double box = std::max(1e-6, (ahi - alo) * (lhi - llo));
+  return detail::projectedArea(cloud, p, kAreaCellM) / box;
+}
+
+/// Stair flights whose treads region growing could not separate (normals blend over short
+/// risers): connected clutter whose best plane is inclined like a stair and whose points
+/// scatter about it like a sawtooth. Returns the flights' points, refitted and trimmed.
+std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const StairConfig& config,
+                                              std::vector<int>* clutter) {
+  std::vector<PlaneCandidate> flights;
+  if (clutter->size() < 50) return flights;
+  const double cell = 0.1;
+  std::unordered_map<std::int64_t, std::vector<int>> cells;  // cell -> slots into clutter
+  for (std::size_t k = 0; k < clutter->size(); ++k) {
+    const Point3f& q = cloud.points[static_cast<std::size_t>((*clutter)[k])];
+    cells[cellKey(cellIndex(q.x(), cell), cellIndex(q.y(), cell), cellIndex(q.z(), cell))].push_back(static_cast<int>(k));
+  }
+  detail::DisjointSets sets(clutter->size());
+  for (const auto& [key, slots] : cells) {
+    for (std::size_t k = 1; k < slots.size(); ++k) sets.unite(slots[0], slots[k]);
+    const int x = static_cast<int>((key << 43) >> 43), y = static_cast<int>((key << 22) >> 43), z = static_cast<int>((key << 1) >> 43);
+    for (int d = 0; d < 27; ++d) {
+      const auto it = cells.find(cellKey(x + d % 3 - 1, y + (d / 3) % 3 - 1, z + d / 9 - 1));
+      if (it != cells.end()) sets.unite(slots[0], it->second[0]);
+    }
+  }
+  std::map<int, std::vector<int>> groups;
+  for (std::size_t k = 0; k < clutter->size(); ++k) groups[sets.find(static_cast<int>(k))].push_back((*clutter)[k]);
+  std::vector<bool> used(cloud.points.size(), false);
+  std::mt19937 rng(1);  // fixed seed: the same cloud gives the same map
+  const double band = 0.6 * config.max_riser_m;
+  auto accept = [&](PlaneCandidate& p) {
+    float zlo = 1e30f, zhi = -1e30f;
+    for (int i : p.indices) {
+      zlo = std::min(zlo, cloud.points[static_cast<std::size_t>(i)].z());
+      zhi = std::max(zhi, cloud.points[static_cast<std::size_t>(i)].z());
+    }
+    const double incl = p.inclination_rad / kDeg;
+    if (std::getenv("PM_DEBUG")) {
+      std::fprintf(stderr, "stair candidate %zu pts incl %.1f rms %.3f dz %.2f area %.2f fill %.2f c %.1f %.1f %.1f\n",
+                   p.indices.size(), incl, p.rms_m, zhi - zlo, detail::projectedArea(cloud, p, kAreaCellM),
+                   fillRatio(cloud, p), p.centroid.x(), p.centroid.y(), p.centroid.z());
+    }
+    if (p.indices.size() < 100 || incl < 15.0 || incl > 50.0) return false;
+    if (zhi - zlo < config.min_treads * config.min_riser_m + config.min_riser_m) return false;
+    if (p.rms_m < 0.01 || p.rms_m > 0.5 * config.max_riser_m) return false;
+    if (detail::projectedArea(cloud, p, kAreaCellM) < config.min_flight_area_m2) return false;
+    if (fillRatio(cloud, p) < config.min_fill_ratio) return false;
+    p.kind = PlaneKind::kStair;
+    for (int i : p.indices) used[static_cast<std::size_t>(i)] = true;
+    flights.push_back(p);
+    return true;
+  };
+  for (auto& [root, group] : groups) {
+    if (group.size() < 100) continue;
+    {  // A group holding one flight: fit, trim what is far off (posts, rails), refit.
+      PlaneCandidate p;
+      p.indices = group;
+      for (int pass = 0; pass < 2 && p.indices.size() >= 100; ++pass) {
+        detail::fitPlane(cloud, &p);
+        std::vector<int> near;
+        for (int i : p.indices) {
+          if (std::abs(p.normal.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>()) - p.offset()) <= config.max_riser_m) near.push_back(i);
+        }
+        p.indices.swap(near);
+      }
+      if (p.indices.size() >= 100) {
+        trimLaterally(cloud, &p);
+        detail::fitPlane(cloud, &p);
+        if (accept(p)) continue;
+      }
+    }
+    std::vector<int> remaining = group;
+    // A group may hold several flights, their handrails and bits of floor: take the best
+    // stair-like plane (RANSAC, inliers within the sawtooth's band), then look again.
+    for (int flight = 0; flight < 16 && remaining.size() >= 100; ++flight) {
+      std::uniform_int_distribution<std::size_t> pick(0, remaining.size() - 1);
+      std::size_t best_count = 0;
+      Vec3 best_n = Vec3::UnitZ(), best_c = Vec3::Zero();
+      for (int it = 0; it < 300; ++it) {
+        const Vec3 a = cloud.points[static_cast<std::size_t>(remaining[pick(rng)])].cast<double>();
+        const Vec3 b = cloud.points[static_cast<std::size_t>(remaining[pick(rng)])].cast<double>();
+        const Vec3 c = cloud.points[static_cast<std::size_t>(remaining[pick(rng)])].cast<double>();
+        Vec3 n = (b - a).cross(c - a);
+        if (n.norm() < 1e-6) continue;
+        n.normalize();
+        const double incl = inclinationRad(n) / kDeg;
+        if (incl < 15.0 || incl > 50.0) continue;
+        std::size_t count = 0;
+        for (int i : remaining) count += std::abs(n.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>() - a)) <= band ? 1 : 0;
+        if (count > best_count) best_count = count, best_n = n, best_c = a;
+      }
+      if (best_count < 100) break;
+      std::vector<bool> taken_now(cloud.points.size(), false);
+      for (int i : remaining) {  // the RANSAC inliers leave the pool whatever they turn out to be
+        if (std::abs(best_n.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>() - best_c)) <= band) {
+          taken_now[static_cast<std::size_t>(i)] = true;
+        }
+      }
+      PlaneCandidate p;
+      for (int pass = 0; pass < 3; ++pass) {  // inliers of the best plane, trimmed and refitted
+        p.indices.clear();
+        for (int i : remaining) {
+          if (std::abs(best_n.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>() - best_c)) <= band) p.indices.push_back(i);
+        }
+        if (p.indices.size() < 100) break;
+        trimLaterally(cloud, &p);
+        if (p.indices.size() < 100) break;
+        detail::fitPlane(cloud, &p);
+        best_n = p.normal;
+        best_c = p.centroid;
+      }
+      for (int i : p.indices) taken_now[static_cast<std::size_t>(i)] = true;
+      std::vector<int> next;
+      for (int i : remaining) {
+        if (!taken_now[static_cast<std::size_t>(i)]) next.push_back(i);
+      }
+      remaining.swap(next);
+      detail::fitPlane(cloud, &p);
+      accept(p);
+    }
+  }
+  std::vector<int> rest;
+  for (int i : *clutter) {
+    if (!used[static_cast<std::size_t>(i)]) rest.push_back(i);
+  }
+  clutter->swap(rest);
+  return flights;
 }
 
 }  // namespace
@@ -139,8 +394,8 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, const Cla
     if (p.inclination_rad > 10.0 * kDeg) continue;
     if (minorHorizontalExtent(cloud, p.indices) > config.max_tread_depth_m) continue;
     treads.push_back(static_cast<int>(k));
+    if (std::getenv("PM_DEBUG")) std::fprintf(stderr, "tread %zu pts z %.3f c %.2f %.2f\n", p.indices.size(), p.centroid.z(), p.centroid.x(), p.centroid.y());
   }
-  if (treads.size() < static_cast<std::size_t>(config.min_treads)) return 0;
   // Horizontal adjacency of treads on a 2D hash of cell max_tread_gap_m.
   const double cell = config.max_tread_gap_m;
   std::unordered_map<std::int64_t, std::vector<int>> grid;  // cell -> tread slots
@@ -175,7 +430,10 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, const Cla
 
   std::vector<bool> remove_traversable(planes->traversable.size(), false);
   std::vector<bool> remove_vertical(planes->vertical.size(), false);
-  std::vector<PlaneCandidate> stairs;
+  // Clutter lying on the planes found so far is theirs; what is left holds the flights
+  // whose treads did not segment.
+  absorbClutter(cloud, 0.04, 0.0, 3, 0, planes);
+  std::vector<PlaneCandidate> stairs = stairsFromClutter(cloud, config, &planes->clutter);
   for (const auto& [root, slots] : flights) {
     // Distinct step heights (treads split by region growing share one height).
     std::vector<double> zs;
@@ -190,33 +448,6 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, const Cla
       stair.indices.insert(stair.indices.end(), planes->traversable[k].indices.begin(), planes->traversable[k].indices.end());
       remove_traversable[k] = true;
     }
-    // Risers: low vertical segments next to the flight's treads.
-    std::unordered_set<std::int64_t> near;
-    const double rc = 0.1;
-    for (int i : stair.indices) {
-      const Point3f& q = cloud.points[static_cast<std::size_t>(i)];
-      near.insert(cellKey(cellIndex(q.x(), rc), cellIndex(q.y(), rc), cellIndex(q.z(), rc)));
-    }
-    for (std::size_t v = 0; v < planes->vertical.size(); ++v) {
-      if (remove_vertical[v]) continue;
-      const PlaneCandidate& p = planes->vertical[v];
-      float zlo = 1e30f, zhi = -1e30f;
-      for (int i : p.indices) {
-        zlo = std::min(zlo, cloud.points[static_cast<std::size_t>(i)].z());
-        zhi = std::max(zhi, cloud.points[static_cast<std::size_t>(i)].z());
-      }
-      if (zhi - zlo > config.max_riser_m + 0.05) continue;
-      bool touches = false;
-      for (int i : p.indices) {
-        const Point3f& q = cloud.points[static_cast<std::size_t>(i)];
-        const int cx = cellIndex(q.x(), rc), cy = cellIndex(q.y(), rc), cz = cellIndex(q.z(), rc);
-        for (int d = 0; d < 27 && !touches; ++d) touches = near.count(cellKey(cx + d % 3 - 1, cy + (d / 3) % 3 - 1, cz + d / 9 - 1)) > 0;
-        if (touches) break;
-      }
-      if (!touches) continue;
-      stair.indices.insert(stair.indices.end(), p.indices.begin(), p.indices.end());
-      remove_vertical[v] = true;
-    }
     std::sort(stair.indices.begin(), stair.indices.end());
     detail::fitPlane(cloud, &stair);
     stair.kind = PlaneKind::kStair;
@@ -227,9 +458,33 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, const Cla
     }
     stairs.push_back(std::move(stair));
   }
+  for (PlaneCandidate& stair : stairs) absorbRisers(cloud, config, &stair, &planes->vertical, &remove_vertical);
+  // Small level segments on a flight (treads that did segment) join it.
   std::vector<PlaneCandidate> kept;
   for (std::size_t k = 0; k < planes->traversable.size(); ++k) {
-    if (!remove_traversable[k]) kept.push_back(std::move(planes->traversable[k]));
+    if (remove_traversable[k]) continue;
+    PlaneCandidate& p = planes->traversable[k];
+    bool joined = false;
+    if (detail::projectedArea(cloud, p, kAreaCellM) < 1.0) {
+      for (PlaneCandidate& stair : stairs) {
+        std::size_t near = 0;
+        for (int i : p.indices) {
+          near += std::abs(stair.normal.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>()) - stair.offset()) <=
+                          config.max_riser_m
+                      ? 1
+                      : 0;
+        }
+        if (near * 10 < p.indices.size() * 9 || !touches(cloud, stair.indices, p.indices)) continue;
+        stair.indices.insert(stair.indices.end(), p.indices.begin(), p.indices.end());
+        joined = true;
+        break;
+      }
+    }
+    if (!joined) kept.push_back(std::move(p));
+  }
+  for (PlaneCandidate& stair : stairs) {
+    std::sort(stair.indices.begin(), stair.indices.end());
+    detail::fitPlane(cloud, &stair);
   }
   std::vector<PlaneCandidate> kept_vertical;
   for (std::size_t k = 0; k < planes->vertical.size(); ++k) {
@@ -242,7 +497,7 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, const Cla
   (void)classify;
   // Edge points of treads and risers (blended normals) are left as clutter by region
   // growing: they belong to the flight.
-  absorbClutter(cloud, 0.0, config.max_riser_m * 0.6, 0, planes);
+  absorbClutter(cloud, 0.0, config.max_riser_m * 0.6, 0, 2, planes);
   return found;
 }
 
@@ -312,19 +567,19 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
     std::vector<PlaneCandidate> kept;
     for (std::size_t k = 0; k < tp.size(); ++k) {
       if (drop[k]) {
-        ++counts.dropped_undersides;
-        planes->clutter.insert(planes->clutter.end(), tp[k].indices.begin(), tp[k].indices.end());
+        ++counts.dropped_undersides;  // invisible from above: neither a plane nor an obstacle
       } else {
         kept.push_back(std::move(tp[k]));
       }
     }
     tp.swap(kept);
   }
-  // 3. Too small to drive on: clutter (and so an obstacle where it stands).
+  // 3. Too small or too narrow to drive on (a wall's top): clutter, so an obstacle where it stands.
   {
     std::vector<PlaneCandidate> kept;
     for (PlaneCandidate& p : tp) {
-      if (detail::projectedArea(cloud, p, kAreaCellM) < classify.min_plane_area_m2) {
+      if (detail::projectedArea(cloud, p, kAreaCellM) < classify.min_plane_area_m2 ||
+          planeWidth(cloud, p) < classify.min_plane_width_m) {
         planes->clutter.insert(planes->clutter.end(), p.indices.begin(), p.indices.end());
       } else {
         kept.push_back(std::move(p));
@@ -333,7 +588,7 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
     tp.swap(kept);
   }
   std::sort(planes->clutter.begin(), planes->clutter.end());
-  absorbClutter(cloud, 0.04, 0.15, 3, planes);
+  absorbClutter(cloud, 0.04, 0.15, 3, 0, planes);
   for (PlaneCandidate& p : tp) detail::fitPlane(cloud, &p);
   // Deterministic order: by height, then x, then y of the centroid.
   std::sort(tp.begin(), tp.end(), [](const PlaneCandidate& a, const PlaneCandidate& b) {

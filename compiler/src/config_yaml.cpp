@@ -58,12 +58,15 @@ std::vector<Binding> bindings() {
   PM_REAL("classify.min_vertical_deg", classify.min_vertical_deg, 30.0, 90.0, "planes inclined at least this are vertical obstacles [deg]");
   PM_REAL("classify.max_plane_rms_m", classify.max_plane_rms_m, 0.001, 1.0, "segments fitting their plane worse than this are clutter [m]");
   PM_REAL("classify.min_plane_area_m2", classify.min_plane_area_m2, 0.0, 1000.0, "traversable planes smaller than this are clutter [m^2]");
+  PM_REAL("classify.min_plane_width_m", classify.min_plane_width_m, 0.0, 100.0, "traversable planes narrower than this are clutter (wall tops) [m]");
   PM_REAL("classify.floor_max_deg", classify.floor_max_deg, 0.0, 30.0, "traversable planes flatter than this are floors, steeper ones ramps [deg]");
   PM_REAL("stairs.max_tread_depth_m", stairs.max_tread_depth_m, 0.05, 3.0, "treads are level segments at most this deep [m]");
   PM_REAL("stairs.min_riser_m", stairs.min_riser_m, 0.0, 1.0, "adjacent treads differ in height by at least this [m]");
   PM_REAL("stairs.max_riser_m", stairs.max_riser_m, 0.01, 1.0, "... and by at most this [m]");
   PM_REAL("stairs.max_tread_gap_m", stairs.max_tread_gap_m, 0.01, 2.0, "adjacent treads are at most this far apart horizontally [m]");
   PM_INT("stairs.min_treads", stairs.min_treads, 2, 1000, "a stair flight has at least this many treads");
+  PM_REAL("stairs.min_flight_area_m2", stairs.min_flight_area_m2, 0.0, 1000.0, "a stair flight covers at least this much [m^2]");
+  PM_REAL("stairs.min_fill_ratio", stairs.min_fill_ratio, 0.0, 1.0, "... and fills this fraction of its bounding rectangle");
   PM_REAL("merge.coplanar_angle_deg", merge.coplanar_angle_deg, 0.0, 45.0, "coplanar planes: normals within this [deg]");
   PM_REAL("merge.coplanar_offset_m", merge.coplanar_offset_m, 0.0, 1.0, "coplanar planes: offsets within this [m]");
   PM_REAL("merge.adjacency_m", merge.adjacency_m, 0.01, 5.0, "coplanar planes whose points come this close are merged [m]");
@@ -76,6 +79,7 @@ std::vector<Binding> bindings() {
   PM_REAL("grid.resolution_m", grid.resolution_m, 0.01, 2.0, "grid cell size [m]");
   PM_INT("grid.fill_holes_cells", grid.fill_holes_cells, 0, 20, "morphological closing radius for the Safe mask [cells]");
   PM_REAL("grid.overlap_depth_m", grid.overlap_depth_m, 0.0, 20.0, "Overlap is marked this far past a connection line [m]");
+  PM_REAL("grid.line_fill_m", grid.line_fill_m, 0.0, 5.0, "Unknown cells this close to a connection line on the plane's own side become Safe [m]");
   PM_REAL("grid.alpha_m", grid.alpha_m, 0.01, 10.0, "alpha-shape radius for vertical planes' boundaries [m]");
   PM_REAL("grid.obstacle_floor_m", grid.obstacle_floor_m, -1.0, 1.0, "obstacle points lower than this above a plane are ignored [m]");
   PM_REAL("graph.vertex_step_m", graph.vertex_step_m, 0.005, 1.0, "step when searching a feasible vertex along a line [m]");

@@ -1,7 +1,9 @@
 // Stage SetGridmap / SetOverlap / SetOccupied: every plane's state grid in its own frame.
 //   Safe       cells with a point of the plane (small holes closed, OpenCV morphology)
 //   Occupied   cells under an obstacle point between obstacle_floor_m and the robot's height
-//   Interline  cells on a connection line of the plane
+//   Interline  cells on a connection line of the plane (Unknown cells between the line and the
+//              plane's own points, up to line_fill_m, become Safe: a stair's line lies half a
+//              tread before its first riser)
 //   Overlap    cells past a connection line inside the other plane's boundary
 //   Boundary   Overlap cells next to Safe ones (the sides of a ramp or stair, not its line)
 #include <opencv2/imgproc.hpp>
@@ -47,6 +49,7 @@ Status rasterisePlanes(const std::vector<PlaneGeometry>& planes, const std::vect
       int r, c;
       if (g.cellOf(p, &r, &c)) safe.at<std::uint8_t>(r, c) = 255;
     }
+    const cv::Mat observed = safe.clone();
     if (config.fill_holes_cells > 0) {
       const int k = 2 * config.fill_holes_cells + 1;
       cv::morphologyEx(safe, safe, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
@@ -65,6 +68,25 @@ Status rasterisePlanes(const std::vector<PlaneGeometry>& planes, const std::vect
       if (q.z() < config.obstacle_floor_m || q.z() > robot.height_m) continue;
       int r, c;
       if (g.cellOf(q.head<2>(), &r, &c)) g.states[g.index(r, c)] = u8(CellState::kOccupied);
+    }
+    // A hole the closing filled next to an obstacle is the obstacle's own footprint (the
+    // unseen floor under a wall), not floor.
+    if (config.fill_holes_cells > 0) {
+      std::vector<std::uint8_t> states = g.states;
+      for (int r = 0; r < g.rows; ++r) {
+        for (int c = 0; c < g.cols; ++c) {
+          if (g.states[g.index(r, c)] != u8(CellState::kSafe) || observed.at<std::uint8_t>(r, c)) continue;
+          bool near = false;
+          for (int dr = -config.fill_holes_cells; dr <= config.fill_holes_cells && !near; ++dr) {
+            for (int dc = -config.fill_holes_cells; dc <= config.fill_holes_cells && !near; ++dc) {
+              const int rr = r + dr, cc = c + dc;
+              near = rr >= 0 && cc >= 0 && rr < g.rows && cc < g.cols && g.states[g.index(rr, cc)] == u8(CellState::kOccupied);
+            }
+          }
+          if (near) states[g.index(r, c)] = u8(CellState::kOccupied);
+        }
+      }
+      g.states.swap(states);
     }
     // Interline and Overlap, per connection of this plane.
     for (const Connection& con : connections) {
@@ -99,7 +121,12 @@ Status rasterisePlanes(const std::vector<PlaneGeometry>& planes, const std::vect
           }
           if (s == u8(CellState::kInterline)) continue;
           const double side = other_side * nrm.dot(x - a);
-          if (side > 0.0 && side <= config.overlap_depth_m && pointInPolygon(other_poly, x)) s = u8(CellState::kOverlap);
+          if (side > 0.0 && side <= config.overlap_depth_m && pointInPolygon(other_poly, x)) {
+            s = u8(CellState::kOverlap);
+          } else if (side <= 0.0 && s == u8(CellState::kUnknown) && distanceToSegment(x, a, b) <= config.line_fill_m &&
+                     pointInPolygon(P.polygon, x)) {
+            s = u8(CellState::kSafe);  // the gap between a line and the plane's first points
+          }
         }
       }
     }

@@ -93,6 +93,8 @@ Status computeGroundTruth(const Scene& scene, GroundTruth* truth) {
     const Vec3 foot = st.start + z * (st.rise_m / 2);
     const int index = static_cast<int>(t.planes.size());
     TruthPlane p = inclinedPlane(st.name, "stair", foot, d * len + z * (slope * len), l, st.width_m);
+    // Traversable between its two connection lines: steps * run along the ascent.
+    p.area_m2 = st.steps * st.run_m * std::sqrt(1.0 + slope * slope) * st.width_m;
     t.planes.push_back(p);
     const Vec3 half = l * st.width_m / 2;
     // It meets the lower slab half a tread before the first riser and the upper slab half a

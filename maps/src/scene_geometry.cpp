@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "planemap/common/geometry.hpp"
+
 namespace planemap::scenes {
 
 OrientedBox wallBox(const WallSpec& w) {
@@ -25,6 +27,13 @@ OrientedBox boxOf(const BoxSpec& bs) {
   b.center = 0.5 * (bs.min + bs.max);
   b.half = 0.5 * (bs.max - bs.min);
   return b;
+}
+
+bool restsOnSlab(const Scene& scene, const Vec3& foot, const Vec3& footprint_mid) {
+  for (const SlabSpec& s : scene.slabs) {
+    if (std::abs(s.z_m - foot.z()) < 1e-3 && pointInPolygon(s.polygon, footprint_mid.head<2>())) return true;
+  }
+  return false;
 }
 
 double stairTop(const StairSpec& s, double d) {

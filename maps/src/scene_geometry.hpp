@@ -24,6 +24,12 @@ std::vector<OrientedBox> handrailBoxes(const StairSpec& s);
 
 /// Height of a stair's steps above its foot at distance d along the ascent [m].
 double stairTop(const StairSpec& s, double d);
+/// True if the footprint of a flight or ramp (its midpoint, at its foot's height) rests on a
+/// slab: then it is solid down to its foot. Otherwise it spans a void and has an inclined
+/// underside kUndersideDepthM below its surface line.
+bool restsOnSlab(const Scene& scene, const Vec3& foot, const Vec3& footprint_mid);
+constexpr double kUndersideDepthM = 0.25;
+
 /// Horizontal length of a stair flight, first to last riser [m].
 inline double stairLength(const StairSpec& s) { return (s.steps - 1) * s.run_m; }
 

@@ -51,6 +51,7 @@ struct Solid {
   const SlabSpec* slab = nullptr;
   const RampSpec* ramp = nullptr;
   const StairSpec* stair = nullptr;
+  bool rests = true;  ///< ramps and stairs: solid down to the foot, else an inclined underside
   Eigen::AlignedBox3d aabb;
 
   bool contains(const Vec3& p, double margin) const {
@@ -72,8 +73,9 @@ struct Solid {
       case Type::kStair: {
         const Vec3 r = p - stair->start;
         const double d = r.dot(yawDir(stair->yaw_deg)), l = r.dot(lateralDir(stair->yaw_deg));
+        const double bottom = rests ? 0.0 : stair->rise_m / stair->run_m * d - kUndersideDepthM;
         return d > margin && d < stairLength(*stair) + margin && std::abs(l) < stair->width_m / 2 - margin &&
-               r.z() > -margin && r.z() < stairTop(*stair, d) - margin;
+               r.z() > bottom - margin && r.z() < stairTop(*stair, d) - margin;
       }
     }
     return false;
@@ -181,8 +183,9 @@ Status sampleScene(const Scene& scene, const SampleConfig& config, std::vector<E
     solid.type = Solid::Type::kStair;
     solid.stair = &st;
     const Vec3 d = yawDir(st.yaw_deg), l = lateralDir(st.yaw_deg);
-    solid.aabb = spanAabb(st.start - l * st.width_m / 2, d * stairLength(st), l * st.width_m,
-                          Vec3::UnitZ() * (st.steps * st.rise_m));
+    solid.rests = restsOnSlab(scene, st.start, st.start + d * stairLength(st) / 2);
+    solid.aabb = spanAabb(st.start - l * st.width_m / 2 - Vec3::UnitZ() * kUndersideDepthM, d * stairLength(st),
+                          l * st.width_m, Vec3::UnitZ() * (st.steps * st.rise_m + kUndersideDepthM));
     solids.push_back(solid);
   }
   std::vector<std::pair<std::size_t, OrientedBox>> boxes;  // solid index, box
@@ -248,10 +251,19 @@ Status sampleScene(const Scene& scene, const SampleConfig& config, std::vector<E
       sampler.rect(source, left + d * (k * st.run_m) + z * (k * st.rise_m), z * st.rise_m, across);
     }
     const double len = stairLength(st), height = st.steps * st.rise_m;
-    sampler.rect(source, left + below, d * len, across);  // bottom
-    for (const Vec3& side : {Vec3(left), Vec3(left + across)}) {      // sides, under the steps' profile
-      sampler.region(source, side, d * len, z * height,
-                     [&](double a, double b) { return b * height < stairTop(st, a * len); });
+    const bool rests = restsOnSlab(scene, st.start, st.start + d * len / 2);
+    const double slope = st.rise_m / st.run_m;
+    if (rests) {
+      sampler.rect(source, left + below, d * len, across);  // bottom
+    } else {
+      sampler.rect(source, left - z * kUndersideDepthM, d * len + z * (slope * len), across);  // inclined underside
+    }
+    const double zlo = rests ? 0.0 : -kUndersideDepthM;
+    for (const Vec3& side : {Vec3(left), Vec3(left + across)}) {  // sides, under the steps' profile
+      sampler.region(source, side + z * zlo, d * len, z * (height - zlo), [&](double a, double b) {
+        const double dd = a * len, zz = zlo + b * (height - zlo);
+        return zz < stairTop(st, dd) && (rests ? zz > 0.0 : zz > slope * dd - kUndersideDepthM);
+      });
     }
     ++source;
   }

@@ -32,6 +32,7 @@ struct ClassifyConfig {
   double min_vertical_deg = 60.0;     ///< planes inclined at least this are vertical obstacles [deg]
   double max_plane_rms_m = 0.05;      ///< segments fitting their plane worse than this are clutter [m]
   double min_plane_area_m2 = 1.0;     ///< traversable planes smaller than this are clutter [m^2]
+  double min_plane_width_m = 0.5;     ///< traversable planes narrower than this are clutter (wall tops) [m]
   double floor_max_deg = 3.0;         ///< traversable planes flatter than this are floors, else ramps [deg]
 };
 
@@ -41,6 +42,8 @@ struct StairConfig {
   double max_riser_m = 0.25;          ///< ... and at most [m]
   double max_tread_gap_m = 0.2;       ///< horizontal gap between adjacent treads, at most [m]
   int min_treads = 3;                 ///< a flight has at least this many treads
+  double min_flight_area_m2 = 1.0;    ///< a flight covers at least this much [m^2]
+  double min_fill_ratio = 0.6;        ///< ... and fills this fraction of its bounding rectangle
 };
 
 struct MergeConfig {
@@ -65,6 +68,7 @@ struct GridConfig {
   double resolution_m = 0.1;          ///< cell size [m]
   int fill_holes_cells = 1;           ///< morphological closing radius for the Safe mask [cells]
   double overlap_depth_m = 1.0;       ///< how far past a connection line Overlap is marked [m]
+  double line_fill_m = 0.3;           ///< Unknown cells this close to a line on the plane's own side become Safe [m]
   double alpha_m = 0.15;              ///< alpha-shape radius for vertical planes' boundaries [m]
   double obstacle_floor_m = -0.05;    ///< obstacle points lower than this above a plane are ignored [m]
 };
