@@ -213,6 +213,37 @@ void trimLaterally(const AnalysedCloud& cloud, PlaneCandidate* p) {
   trimAlong(cloud, p->normal.cross(ascent), 0.3, p);
 }
 
+/// Keeps the largest 3D-connected part (0.1 m cells) of the points.
+void keepLargestComponent(const AnalysedCloud& cloud, std::vector<int>* idx) {
+  if (idx->empty()) return;
+  const double cell = 0.1;
+  std::unordered_map<std::int64_t, std::vector<int>> cells;
+  for (std::size_t k = 0; k < idx->size(); ++k) {
+    const Point3f& q = cloud.points[static_cast<std::size_t>((*idx)[k])];
+    cells[cellKey(cellIndex(q.x(), cell), cellIndex(q.y(), cell), cellIndex(q.z(), cell))].push_back(static_cast<int>(k));
+  }
+  detail::DisjointSets sets(idx->size());
+  for (const auto& [key, slots] : cells) {
+    for (std::size_t k = 1; k < slots.size(); ++k) sets.unite(slots[0], slots[k]);
+    const int x = static_cast<int>((key << 43) >> 43), y = static_cast<int>((key << 22) >> 43), z = static_cast<int>((key << 1) >> 43);
+    for (int d = 0; d < 27; ++d) {
+      const auto it = cells.find(cellKey(x + d % 3 - 1, y + (d / 3) % 3 - 1, z + d / 9 - 1));
+      if (it != cells.end()) sets.unite(slots[0], it->second[0]);
+    }
+  }
+  std::map<int, int> sizes;
+  for (std::size_t k = 0; k < idx->size(); ++k) sizes[sets.find(static_cast<int>(k))]++;
+  int best = -1, best_size = -1;
+  for (const auto& [root, n] : sizes) {
+    if (n > best_size) best = root, best_size = n;
+  }
+  std::vector<int> kept;
+  for (std::size_t k = 0; k < idx->size(); ++k) {
+    if (sets.find(static_cast<int>(k)) == best) kept.push_back((*idx)[k]);
+  }
+  idx->swap(kept);
+}
+
 /// Fraction of the flight's bounding rectangle (ascent x lateral) that its points cover.
 double fillRatio(const AnalysedCloud& cloud, const PlaneCandidate& p) {
   const Vec3 ascent = ascentDirection(p.normal);
@@ -330,6 +361,8 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
           if (std::abs(best_n.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>() - best_c)) <= band) p.indices.push_back(i);
         }
         if (p.indices.size() < 100) break;
+        keepLargestComponent(cloud, &p.indices);
+        if (p.indices.size() < 100) break;
         trimLaterally(cloud, &p);
         if (p.indices.size() < 100) break;
         detail::fitPlane(cloud, &p);
@@ -386,6 +419,8 @@ Status classifyPlanes(const AnalysedCloud& cloud, const Segments& segments, cons
 
 int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, const ClassifyConfig& classify,
                 ClassifiedPlanes* planes) {
+  std::vector<bool> remove_traversable(planes->traversable.size(), false);
+  std::vector<bool> remove_vertical(planes->vertical.size(), false);
   // Tread candidates: near-level, shallow traversable segments.
   std::vector<int> treads;
   std::vector<double> height;
@@ -395,6 +430,65 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, const Cla
     if (minorHorizontalExtent(cloud, p.indices) > config.max_tread_depth_m) continue;
     treads.push_back(static_cast<int>(k));
     if (std::getenv("PM_DEBUG")) std::fprintf(stderr, "tread %zu pts z %.3f c %.2f %.2f\n", p.indices.size(), p.centroid.z(), p.centroid.x(), p.centroid.y());
+  }
+  // Clutter lying on the planes found so far is theirs; what is left, with the small tread
+  // and riser segments, holds the flights whose steps did not segment cleanly.
+  absorbClutter(cloud, 0.04, 0.0, 3, 0, planes);
+  std::vector<int> pool = planes->clutter;
+  std::vector<bool> in_pool_segment(cloud.points.size(), false);
+  for (int t : treads) {
+    const PlaneCandidate& p = planes->traversable[static_cast<std::size_t>(t)];
+    if (detail::projectedArea(cloud, p, kAreaCellM) >= 1.0) continue;
+    for (int i : p.indices) pool.push_back(i), in_pool_segment[static_cast<std::size_t>(i)] = true;
+  }
+  for (const PlaneCandidate& p : planes->vertical) {
+    float zlo = 1e30f, zhi = -1e30f;
+    for (int i : p.indices) {
+      zlo = std::min(zlo, cloud.points[static_cast<std::size_t>(i)].z());
+      zhi = std::max(zhi, cloud.points[static_cast<std::size_t>(i)].z());
+    }
+    if (zhi - zlo > config.max_riser_m + 0.1) continue;
+    for (int i : p.indices) pool.push_back(i), in_pool_segment[static_cast<std::size_t>(i)] = true;
+  }
+  std::sort(pool.begin(), pool.end());
+  std::vector<PlaneCandidate> stairs = stairsFromClutter(cloud, config, &pool);
+  (void)in_pool_segment;
+  {
+    std::vector<bool> used(cloud.points.size(), false);
+    for (const PlaneCandidate& st : stairs) {
+      for (int i : st.indices) used[static_cast<std::size_t>(i)] = true;
+    }
+    std::vector<int> rest;
+    for (int i : planes->clutter) {
+      if (!used[static_cast<std::size_t>(i)]) rest.push_back(i);
+    }
+    planes->clutter.swap(rest);
+    // Segments that gave most of their points to a flight are gone; their rest is clutter.
+    auto prune = [&](std::vector<PlaneCandidate>& segs, std::vector<bool>& removed) {
+      for (std::size_t k = 0; k < segs.size(); ++k) {
+        std::vector<int> left;
+        for (int i : segs[k].indices) {
+          if (!used[static_cast<std::size_t>(i)]) left.push_back(i);
+        }
+        if (left.size() == segs[k].indices.size()) continue;
+        if (left.size() * 10 < segs[k].indices.size() * 7) {
+          removed[k] = true;
+          planes->clutter.insert(planes->clutter.end(), left.begin(), left.end());
+        } else {
+          segs[k].indices.swap(left);
+        }
+      }
+    };
+    prune(planes->traversable, remove_traversable);
+    prune(planes->vertical, remove_vertical);
+  }
+  // Treads that segmented well enough: a flight is a chain of them rising step by step.
+  {
+    std::vector<int> left;
+    for (int t : treads) {
+      if (!remove_traversable[static_cast<std::size_t>(t)]) left.push_back(t);
+    }
+    treads.swap(left);
   }
   // Horizontal adjacency of treads on a 2D hash of cell max_tread_gap_m.
   const double cell = config.max_tread_gap_m;
@@ -428,12 +522,6 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, const Cla
   std::map<int, std::vector<int>> flights;  // root -> tread slots
   for (std::size_t t = 0; t < treads.size(); ++t) flights[sets.find(static_cast<int>(t))].push_back(static_cast<int>(t));
 
-  std::vector<bool> remove_traversable(planes->traversable.size(), false);
-  std::vector<bool> remove_vertical(planes->vertical.size(), false);
-  // Clutter lying on the planes found so far is theirs; what is left holds the flights
-  // whose treads did not segment.
-  absorbClutter(cloud, 0.04, 0.0, 3, 0, planes);
-  std::vector<PlaneCandidate> stairs = stairsFromClutter(cloud, config, &planes->clutter);
   for (const auto& [root, slots] : flights) {
     // Distinct step heights (treads split by region growing share one height).
     std::vector<double> zs;

@@ -88,6 +88,22 @@ Status rasterisePlanes(const std::vector<PlaneGeometry>& planes, const std::vect
       }
       g.states.swap(states);
     }
+    // A one-cell sliver of Safe between two obstacle cells is the inside of a wall.
+    {
+      std::vector<std::uint8_t> states = g.states;
+      auto occupied = [&](int r, int c) {
+        return r >= 0 && c >= 0 && r < g.rows && c < g.cols && g.states[g.index(r, c)] == u8(CellState::kOccupied);
+      };
+      for (int r = 0; r < g.rows; ++r) {
+        for (int c = 0; c < g.cols; ++c) {
+          if (g.states[g.index(r, c)] != u8(CellState::kSafe)) continue;
+          if ((occupied(r, c - 1) && occupied(r, c + 1)) || (occupied(r - 1, c) && occupied(r + 1, c))) {
+            states[g.index(r, c)] = u8(CellState::kOccupied);
+          }
+        }
+      }
+      g.states.swap(states);
+    }
     // Interline and Overlap, per connection of this plane.
     for (const Connection& con : connections) {
       if (con.plane_a != static_cast<int>(pi) && con.plane_b != static_cast<int>(pi)) continue;
