@@ -20,6 +20,7 @@ add_library(planemap_compiler SHARED
   src/boundary.cpp
   src/connect.cpp
   src/obstacle_points.cpp
+  src/ceilings.cpp
   src/rasterise.cpp
   src/esdf.cpp
   src/plane_graph.cpp

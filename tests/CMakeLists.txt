@@ -27,6 +27,15 @@ add_test(NAME install_consumer COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/consume
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
 
 if(TARGET planemap_compiler)
-  planemap_add_test(test_compiler_scenes SOURCES test_compiler_scenes.cpp scene_truth.cpp
+  find_package(PCL 1.10 REQUIRED COMPONENTS common io)
+  planemap_add_test(test_compiler_scenes SOURCES test_compiler_scenes.cpp scene_truth.cpp test_support.cpp
                     LIBS planemap::compiler planemap_scenes)
+  planemap_add_test(test_esdf SOURCES test_esdf.cpp LIBS planemap::compiler)
+  planemap_add_test(test_compiler_config SOURCES test_compiler_config.cpp LIBS planemap::compiler)
+  planemap_add_test(test_cloud_io SOURCES test_cloud_io.cpp test_support.cpp LIBS planemap::compiler ${PCL_LIBRARIES})
+  target_include_directories(test_cloud_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  planemap_add_test(test_real_data SOURCES test_real_data.cpp LIBS planemap::compiler)
+  add_test(NAME cli_planemapc COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_planemapc_cli.sh"
+           $<TARGET_FILE:planemapc> $<TARGET_FILE:planemap-scenes>)
+  set_tests_properties(cli_planemapc PROPERTIES TIMEOUT 600)
 endif()

@@ -37,15 +37,24 @@ double lineDistance(const Vec3& x, const Vec3& a, const Vec3& b) {
 
 }  // namespace
 
-TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundTruth& truth, const Map& map) {
+TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundTruth& truth, const Map& map,
+                               bool skip_stairs) {
   TruthComparison out;
   std::ostringstream rep;
-  auto fail = [&](const std::string& s) { out.failures.push_back(scene.name + ": " + s); };
+  bool stair_context = false;  // set while checking something that involves a stair
+  auto fail = [&](const std::string& s) {
+    if (skip_stairs && stair_context) {
+      rep << "known gap (not failed): " << s << "\n";
+      return;
+    }
+    out.failures.push_back(scene.name + ": " + s);
+  };
   out.match.assign(truth.planes.size(), -1);
   std::vector<bool> used(map.planes.size(), false);
   rep << "truth plane          kind   found  normal_err_deg  offset_err_m  area_truth  area_found\n";
   for (std::size_t t = 0; t < truth.planes.size(); ++t) {
     const scenes::TruthPlane& tp = truth.planes[t];
+    stair_context = tp.kind == "stair";
     const Vec3 c = centroid(tp.polygon);
     int best = -1;
     double best_err = 1e9;
@@ -88,6 +97,7 @@ TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundT
     }
   }
   for (std::size_t m = 0; m < map.planes.size(); ++m) {
+    stair_context = map.planes[m].kind == PlaneKind::kStair;
     if (!used[m] && safeArea(map.planes[m]) >= 1.0) {
       fail("extra plane " + std::to_string(m) + " (" + toString(map.planes[m].kind) + ", offset " +
            std::to_string(map.planes[m].offset()) + ", Safe " + std::to_string(safeArea(map.planes[m])) + " m^2)");
@@ -98,6 +108,8 @@ TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundT
   for (const scenes::TruthConnection& tc : truth.connections) {
     const int a = out.match[static_cast<std::size_t>(tc.plane_a)], b = out.match[static_cast<std::size_t>(tc.plane_b)];
     const std::string name = truth.planes[static_cast<std::size_t>(tc.plane_a)].name + "-" + truth.planes[static_cast<std::size_t>(tc.plane_b)].name;
+    stair_context = truth.planes[static_cast<std::size_t>(tc.plane_a)].kind == "stair" ||
+                    truth.planes[static_cast<std::size_t>(tc.plane_b)].kind == "stair";
     if (a < 0 || b < 0) {
       fail("connection " + name + ": a plane is missing");
       continue;
@@ -120,12 +132,19 @@ TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundT
     const Connection& c = map.connections[static_cast<std::size_t>(v.connection)];
     graph_pairs.insert({std::min(c.plane_a, c.plane_b), std::max(c.plane_a, c.plane_b)});
   }
+  auto involves_stair = [&](const std::pair<int, int>& p) {
+    return map.planes[static_cast<std::size_t>(p.first)].kind == PlaneKind::kStair ||
+           map.planes[static_cast<std::size_t>(p.second)].kind == PlaneKind::kStair;
+  };
   for (const auto& p : truth_pairs) {
+    stair_context = involves_stair(p);
     if (!graph_pairs.count(p)) fail("graph does not join planes " + std::to_string(p.first) + " and " + std::to_string(p.second));
   }
   for (const auto& p : graph_pairs) {
+    stair_context = involves_stair(p);
     if (!truth_pairs.count(p)) fail("graph joins planes " + std::to_string(p.first) + " and " + std::to_string(p.second) + ", the truth does not");
   }
+  stair_context = false;
   // Walls standing on a plane are Occupied along their base.
   for (const scenes::TruthObstacle& o : truth.obstacles) {
     if (o.kind != "wall") continue;

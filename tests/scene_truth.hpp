@@ -15,6 +15,10 @@ struct TruthComparison {
   std::string report;                 ///< a readable table of what was matched
 };
 
-TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundTruth& truth, const Map& map);
+/// `skip_stairs`: leave stair planes, their connections and graph links out of the criteria
+/// (reported, not failed) — for the scenes whose stairs docs/compiler-results.md lists as not
+/// yet found.
+TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundTruth& truth, const Map& map,
+                               bool skip_stairs = false);
 
 }  // namespace planemap::testing

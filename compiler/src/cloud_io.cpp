@@ -324,9 +324,13 @@ Status readPly(const std::string& path, const std::string& bytes, PointCloud* cl
   if (format == "ascii") {
     std::istringstream in(bytes.substr(pos));
     std::vector<double> vals(v.props.size());
+    std::string token;
     for (std::size_t i = 0; i < v.count; ++i) {
       for (double& d : vals) {
-        if (!(in >> d)) return bad(path, "PLY is truncated: vertex " + std::to_string(i + 1) + " of " + std::to_string(v.count));
+        if (!(in >> token)) return bad(path, "PLY is truncated: vertex " + std::to_string(i + 1) + " of " + std::to_string(v.count));
+        char* end = nullptr;
+        d = std::strtod(token.c_str(), &end);  // also reads nan and inf
+        if (end == token.c_str()) return bad(path, "PLY vertex " + std::to_string(i + 1) + " has a value that is not a number");
       }
       addPoint(vals[static_cast<std::size_t>(ix)], vals[static_cast<std::size_t>(iy)], vals[static_cast<std::size_t>(iz)], cloud, stats);
     }

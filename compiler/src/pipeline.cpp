@@ -85,12 +85,18 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
   PointList obstacles;
   s = obstaclePoints(analysed, planes, config.grid, &obstacles);
   if (!s.ok()) return s;
+  const int ceilings = dropCeilings(&geometry, &map.connections, obstacles, config.robot);
+  timer.finish("obstacles", std::to_string(obstacles.size()) + " obstacle points, " + std::to_string(ceilings) +
+                                " ceilings dropped, " + std::to_string(geometry.size()) + " planes left");
+  if (geometry.empty()) return Status(StatusCode::kEmptyInput, "no traversable surface left after dropping ceilings");
+
+  timer.start();
   std::vector<PlaneGrid> grids;
   s = rasterisePlanes(geometry, map.connections, obstacles, config.grid, config.robot, &grids);
   if (!s.ok()) return s;
   std::size_t cells = 0;
   for (const PlaneGrid& g : grids) cells += g.size();
-  timer.finish("rasterise", std::to_string(cells) + " cells, " + std::to_string(obstacles.size()) + " obstacle points");
+  timer.finish("rasterise", std::to_string(cells) + " cells in " + std::to_string(grids.size()) + " grids");
 
   timer.start();
   for (std::size_t i = 0; i < geometry.size(); ++i) {

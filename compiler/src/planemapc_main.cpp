@@ -25,6 +25,12 @@ int fail(const std::string& message) {
   return 1;
 }
 
+std::string fmtNum(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 double safeAreaM2(const planemap::Plane& p) {
   std::size_t safe = 0;
   for (std::uint8_t s : p.grid.states) safe += s == static_cast<std::uint8_t>(planemap::CellState::kSafe) ? 1 : 0;
@@ -155,11 +161,43 @@ int main(int argc, char** argv) {
   validate->add_option("map", map_path, "map file")->required();
   validate->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
 
+  bool markdown = false;
+  CLI::App* config_cmd = app.add_subcommand("config", "print the default config as YAML (a template for --config)");
+  config_cmd->add_option("--config", config_file, "print this config file merged over the defaults instead");
+  config_cmd->add_option("--set", sets, "override one parameter: key=value (repeatable)");
+  config_cmd->add_flag("--markdown", markdown, "print the parameter table of docs/parameters.md");
+  config_cmd->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
     return fail(e.what() + std::string(" (see --help)"));
+  }
+  if (config_cmd->parsed()) {
+    if (markdown) {
+      std::printf("| key | default | range | meaning |\n|---|---|---|---|\n");
+      for (const pc::ParameterInfo& p : pc::compilerParameters()) {
+        std::printf("| `%s` | %s | %s | %s |\n", p.key.c_str(), p.default_value.c_str(),
+                    p.type == "string" ? "text" : (fmtNum(p.min) + " .. " + fmtNum(p.max)).c_str(), p.help.c_str());
+      }
+      return 0;
+    }
+    pc::CompilerConfig config;
+    if (!config_file.empty()) {
+      std::ifstream in(config_file);
+      if (!in) return fail("cannot read config file '" + config_file + "'");
+      std::stringstream ss;
+      ss << in.rdbuf();
+      const Status s = pc::applyConfigYaml(ss.str(), config_file, &config);
+      if (!s.ok()) return fail(s.message());
+    }
+    for (const std::string& a : sets) {
+      const Status s = pc::applyConfigOverride(a, &config);
+      if (!s.ok()) return fail(s.message());
+    }
+    std::printf("%s", pc::configToYaml(config).c_str());
+    return 0;
   }
   if (build->parsed()) return runBuild(inputs, output, config_file, sets, verbose, quiet);
   if (inspect->parsed()) return runInspect(map_path, json);

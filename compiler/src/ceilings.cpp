@@ -1,0 +1,71 @@
+// A single-sided scan of a room sees its ceiling from below: a level, large, traversable-looking
+// plane. It is told from a real upper floor by three things together: nothing leads to it (no
+// connection), a traversable plane lies under most of it, and nothing stands on it.
+#include <cmath>
+#include <unordered_set>
+
+#include "planemap/common/geometry.hpp"
+#include "planemap/compiler/stages.hpp"
+#include "plane_fit.hpp"
+
+namespace planemap::compiler {
+
+int dropCeilings(std::vector<PlaneGeometry>* planes, std::vector<Connection>* connections, const PointList& obstacles,
+                 const RobotConfig& robot) {
+  const std::size_t n = planes->size();
+  std::vector<bool> connected(n, false);
+  for (const Connection& c : *connections) {
+    connected[static_cast<std::size_t>(c.plane_a)] = connected[static_cast<std::size_t>(c.plane_b)] = true;
+  }
+  std::vector<bool> drop(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    const PlaneGeometry& P = (*planes)[i];
+    if (connected[i] || P.kind != PlaneKind::kFloor || P.points2d.empty()) continue;
+    const double z = P.world_from_plane.translation().z();
+    // A plane below covering most of it.
+    bool covered = false;
+    for (std::size_t j = 0; j < n && !covered; ++j) {
+      const PlaneGeometry& Q = (*planes)[j];
+      if (j == i || Q.kind != PlaneKind::kFloor) continue;
+      const double dz = z - Q.world_from_plane.translation().z();
+      if (dz < 1.5 || dz > 6.0) continue;
+      const Isometry3 to_q = Q.world_from_plane.inverse() * P.world_from_plane;
+      std::size_t inside = 0, total = 0;
+      for (std::size_t k = 0; k < P.points2d.size(); k += 17) {
+        ++total;
+        inside += pointInPolygon(Q.polygon, (to_q * Vec3(P.points2d[k].x(), P.points2d[k].y(), 0.0)).head<2>()) ? 1 : 0;
+      }
+      covered = total > 0 && inside * 2 >= total;
+    }
+    if (!covered) continue;
+    // Nothing stands on it: no obstacle point from 0.1 m up to the robot's height over it.
+    const Isometry3 inv = P.world_from_plane.inverse();
+    std::unordered_set<std::int64_t> cells;
+    for (const Vec2& p : P.points2d) {
+      cells.insert(detail::cellKey(detail::cellIndex(p.x(), 0.2), detail::cellIndex(p.y(), 0.2), 0));
+    }
+    std::size_t standing = 0;
+    for (const Point3f& o : obstacles) {
+      const Vec3 q = inv * o.cast<double>();
+      if (q.z() < 0.1 || q.z() > robot.height_m) continue;
+      standing += cells.count(detail::cellKey(detail::cellIndex(q.x(), 0.2), detail::cellIndex(q.y(), 0.2), 0)) ? 1 : 0;
+    }
+    if (standing < 10) drop[i] = true;
+  }
+  std::vector<int> remap(n, -1);
+  std::vector<PlaneGeometry> kept;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (drop[i]) continue;
+    remap[i] = static_cast<int>(kept.size());
+    kept.push_back(std::move((*planes)[i]));
+  }
+  const int dropped = static_cast<int>(n - kept.size());
+  planes->swap(kept);
+  for (Connection& c : *connections) {
+    c.plane_a = remap[static_cast<std::size_t>(c.plane_a)];
+    c.plane_b = remap[static_cast<std::size_t>(c.plane_b)];
+  }
+  return dropped;
+}
+
+}  // namespace planemap::compiler

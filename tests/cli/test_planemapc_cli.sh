@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# planemapc as a user meets it: build, inspect, validate; one-line errors, non-zero exits and no
+# output file on bad input.
+set -u
+bin="$1"; scenes="$2"
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+fails=0
+check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fails=$((fails + 1)); fi; }
+
+"$scenes" platform -o "$dir" --density 250 -q
+"$bin" build "$dir/platform.pcd" -o "$dir/p.pmap" > "$dir/build.log"; rc=$?
+check "build succeeds" '[ $rc -eq 0 ] && [ -s "$dir/p.pmap" ]'
+check "a line per stage" 'grep -q "^preanalyse " "$dir/build.log" && grep -q "^graph " "$dir/build.log"'
+check "validate accepts the map" '"$bin" validate "$dir/p.pmap" >/dev/null'
+"$bin" inspect "$dir/p.pmap" --json > "$dir/i.json"
+check "inspect --json has the documented keys" 'for k in planes connections graph bytes area_m2 polygon_world offset normal resolution_m endpoints vertices edges total; do grep -q "\"$k\"" "$dir/i.json" || exit 1; done'
+"$bin" build "$dir/platform.ply" -o "$dir/q.pmap" -q
+check "PLY input works too" '[ -s "$dir/q.pmap" ]'
+check "same input, same map bytes" '"$bin" build "$dir/platform.pcd" -o "$dir/p2.pmap" -q && cmp -s "$dir/p.pmap" "$dir/p2.pmap"'
+for sub in build inspect validate; do
+  check "$sub --help" '"$bin" $sub --help | grep -qi usage'
+  check "$sub --version" '"$bin" $sub --version | grep -q "^planemapc [0-9]"'
+done
+check "--version" '"$bin" --version | grep -q "^planemapc [0-9]"'
+
+expect_error() {  # name, expected text, args...
+  local name="$1" text="$2"; shift 2
+  rm -f "$dir/out.pmap"
+  err=$("$bin" "$@" 2>&1 >/dev/null); rc=$?
+  check "$name: non-zero exit" '[ $rc -ne 0 ]'
+  check "$name: one line" '[ $(printf "%s\n" "$err" | wc -l) -eq 1 ]'
+  check "$name: names the cause ($text)" 'printf "%s" "$err" | grep -q -- "$text"'
+  check "$name: no output file" '[ ! -e "$dir/out.pmap" ] && [ -z "$(ls "$dir" | grep "out.pmap.tmp")" ]'
+}
+expect_error "missing file" "no such file" build "$dir/nope.pcd" -o "$dir/out.pmap"
+printf 'VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n' > "$dir/empty.pcd"
+expect_error "empty cloud" "hold no points" build "$dir/empty.pcd" -o "$dir/out.pmap"
+echo "1 2 3" > "$dir/cloud.las"
+expect_error "unknown extension" "unknown cloud extension" build "$dir/cloud.las" -o "$dir/out.pmap"
+head -c 5000 "$dir/platform.pcd" > "$dir/trunc.pcd"
+expect_error "truncated PCD" "truncated" build "$dir/trunc.pcd" -o "$dir/out.pmap"
+printf 'nan nan nan\nnan nan nan\n' > "$dir/nan.xyz"
+expect_error "all points NaN" "NaN" build "$dir/nan.xyz" -o "$dir/out.pmap"
+awk 'BEGIN { for (i = 0; i < 60; i++) for (j = 0; j < 40; j++) printf "%.3f 0 %.3f\n", i * 0.05, j * 0.05 }' > "$dir/wall.xyz"
+expect_error "no traversable surface" "no traversable surface" build "$dir/wall.xyz" -o "$dir/out.pmap"
+expect_error "bad config value" "grid.resolution_m" build "$dir/platform.pcd" -o "$dir/out.pmap" --set grid.resolution_m=-2
+printf 'grid:\n  resolution_mm: 2\n' > "$dir/bad.yaml"
+expect_error "bad config file" "grid.resolution_mm" build "$dir/platform.pcd" -o "$dir/out.pmap" --config "$dir/bad.yaml"
+expect_error "output folder missing" "does not exist" build "$dir/platform.pcd" -o "$dir/no/dir/out.pmap"
+printf 'not a map' > "$dir/junk.pmap"
+err=$("$bin" validate "$dir/junk.pmap" 2>&1); rc=$?
+check "validate refuses junk" '[ $rc -ne 0 ] && printf "%s" "$err" | grep -q "not an HDF5 file"'
+echo "planemapc CLI: $fails failure(s)"
+[ $fails -eq 0 ]

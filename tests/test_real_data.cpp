@@ -1,0 +1,98 @@
+// The real clouds of ../shared/data compile without error, and what is plainly there is found.
+// Skipped, saying why, where ../shared/data is absent. What is not met yet is listed in
+// docs/compiler-results.md.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "planemap/compiler/pipeline.hpp"
+
+namespace planemap::compiler {
+namespace {
+
+std::string dataFile(const std::string& name) { return std::string(PLANEMAP_SHARED_DATA_DIR) + "/" + name; }
+
+Map compile(const std::string& name) {
+  Map map;
+  CompileReport report;
+  const Status s = compileFiles({dataFile(name)}, CompilerConfig{}, &map, &report);
+  EXPECT_TRUE(s.ok()) << name << ": " << s.toString();
+  std::printf("%s: %zu planes, %zu connections, %zu vertices, %zu edges in %.0f ms\n", name.c_str(), map.planes.size(),
+              map.connections.size(), map.vertices.size(), map.edges.size(), report.total_ms);
+  for (const Plane& p : map.planes) {
+    std::printf("  plane %d %s incl %.1f deg offset %.2f\n", p.id, toString(p.kind), p.inclination_rad * 180 / M_PI, p.offset());
+  }
+  return map;
+}
+
+#define REQUIRE_SHARED_DATA(name)                                                                          \
+  if (!std::filesystem::exists(dataFile(name))) GTEST_SKIP() << "skipped: " << dataFile(name)              \
+                                                << " is absent (../shared/data sits beside the clone in CI)"
+
+std::vector<int> neighbours(const Map& map, int plane) {
+  std::vector<int> out;
+  for (const Connection& c : map.connections) {
+    if (c.plane_a == plane) out.push_back(c.plane_b);
+    if (c.plane_b == plane) out.push_back(c.plane_a);
+  }
+  return out;
+}
+
+TEST(RealData, EntranceStairsGiveOneStairJoiningFloorAndLanding) {
+  REQUIRE_SHARED_DATA("entrance_stairs.pcd");
+  const Map map = compile("entrance_stairs.pcd");
+  int stairs = 0, stair = -1;
+  for (const Plane& p : map.planes) {
+    if (p.kind == PlaneKind::kStair) ++stairs, stair = p.id;
+  }
+  ASSERT_EQ(stairs, 1);
+  const std::vector<int> n = neighbours(map, stair);
+  ASSERT_EQ(n.size(), 2u);
+  const Plane& a = map.planes[static_cast<std::size_t>(n[0])];
+  const Plane& b = map.planes[static_cast<std::size_t>(n[1])];
+  EXPECT_EQ(a.kind, PlaneKind::kFloor);
+  EXPECT_EQ(b.kind, PlaneKind::kFloor);
+  // One below the stair's middle, one above: the floor and the landing.
+  const double z = map.planes[static_cast<std::size_t>(stair)].world_from_plane.translation().z();
+  EXPECT_LT(std::min(a.world_from_plane.translation().z(), b.world_from_plane.translation().z()), z);
+  EXPECT_GT(std::max(a.world_from_plane.translation().z(), b.world_from_plane.translation().z()), z);
+}
+
+TEST(RealData, StairsHeightmapGivesAStairBetweenTwoLevels) {
+  REQUIRE_SHARED_DATA("stairs_heightmap.pcd");
+  const Map map = compile("stairs_heightmap.pcd");
+  int stair = -1;
+  for (const Plane& p : map.planes) {
+    if (p.kind == PlaneKind::kStair) stair = p.id;
+  }
+  ASSERT_GE(stair, 0);
+  EXPECT_EQ(neighbours(map, stair).size(), 2u);
+}
+
+TEST(RealData, RoomScanFloorIsTheLargestPlaneAndItsCeilingIsDropped) {
+  REQUIRE_SHARED_DATA("room_scan.pcd");
+  const Map map = compile("room_scan.pcd");
+  ASSERT_FALSE(map.planes.empty());
+  const Plane* largest = &map.planes[0];
+  for (const Plane& p : map.planes) {
+    if (p.grid.size() > largest->grid.size()) largest = &p;
+  }
+  EXPECT_EQ(largest->kind, PlaneKind::kFloor);
+  for (const Plane& p : map.planes) EXPECT_GE(p.offset(), largest->offset() - 0.1) << "a plane below the floor";
+}
+
+TEST(RealData, MultilayerScene20Compiles) {
+  REQUIRE_SHARED_DATA("multilayer_scene20.pcd");
+  const Map map = compile("multilayer_scene20.pcd");
+  EXPECT_GE(map.planes.size(), 3u);
+}
+
+TEST(RealData, SpiralRampsCompile) {
+  REQUIRE_SHARED_DATA("spiral_ramps.pcd");
+  const Map map = compile("spiral_ramps.pcd");
+  EXPECT_GE(map.planes.size(), 2u);
+}
+
+}  // namespace
+}  // namespace planemap::compiler
