@@ -1,6 +1,6 @@
 name: building
 description: "Three floors 3 m apart joined by switchback stairs with landings (the paper's Building scene)."
-density_per_m2: 200
+density_per_m2: 400
 noise_m: 0.01
 slabs:
   - {name: floor0, polygon: [[0, 0], [16, 0], [16, 10], [0, 10]], z_m: 0.0, thickness_m: 0.2}

@@ -1,6 +1,6 @@
 name: multilayer
 description: "Three levels 3 m apart on 25 x 25 m, two ramps and two stairs, four routes to the top (the paper's Multi-layer benchmark)."
-density_per_m2: 150
+density_per_m2: 400
 noise_m: 0.01
 slabs:
   - {name: level0, polygon: [[0, 0], [25, 0], [25, 25], [0, 25]], z_m: 0.0, thickness_m: 0.2}

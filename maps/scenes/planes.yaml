@@ -1,6 +1,6 @@
 name: planes
 description: "Two layers joined by a ramp and two stairs, with 2 cm noise (the paper's Planes scene)."
-density_per_m2: 200
+density_per_m2: 400
 noise_m: 0.02
 slabs:
   - {name: ground, polygon: [[0, 0], [14, 0], [14, 14], [0, 14]], z_m: 0.0, thickness_m: 0.2}

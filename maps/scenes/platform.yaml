@@ -1,6 +1,6 @@
 name: platform
 description: "Two storeys: a wall splits the ground, passed only over a raised platform (the paper's Platform scene)."
-density_per_m2: 200
+density_per_m2: 400
 noise_m: 0.01
 slabs:
   - {name: ground, polygon: [[0, 0], [30, 0], [30, 12], [0, 12]], z_m: 0.0, thickness_m: 0.2}

@@ -1,6 +1,6 @@
 name: spiral_stairs
 description: "Nine stair flights joined by landings spiral up to a second floor with two narrow doorways, one blocked (the paper's real experiment)."
-density_per_m2: 250
+density_per_m2: 400
 noise_m: 0.01
 slabs:
   - {name: ground, polygon: [[-8, -8], [0.8, -8], [0.8, 0.8], [-8, 0.8]], z_m: 0.0, thickness_m: 0.2}
