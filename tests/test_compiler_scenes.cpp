@@ -67,7 +67,9 @@ TEST(CompilerSceneGaps, SpiralStairsFloorsFound) {
   std::printf("%s", cmp.report.c_str());
   for (std::size_t t = 0; t < c.truth.planes.size(); ++t) {
     const std::string& name = c.truth.planes[t].name;
-    if (name == "ground" || name == "second_floor") EXPECT_GE(cmp.match[t], 0) << name << " not found";
+    if (name == "ground" || name == "second_floor") {
+      EXPECT_GE(cmp.match[t], 0) << name << " not found";
+    }
   }
 }
 

@@ -48,6 +48,7 @@ std::vector<Binding> bindings() {
   PM_INT("preanalyse.outlier_neighbours", preanalyse.outlier_neighbours, 0, 200, "statistical outlier removal neighbours (0 turns it off)");
   PM_REAL("preanalyse.outlier_stddev", preanalyse.outlier_stddev, 0.1, 100.0, "points beyond mean + this * stddev of neighbour distance are dropped");
   PM_INT("preanalyse.normal_neighbours", preanalyse.normal_neighbours, 3, 200, "neighbours for normal estimation");
+  PM_INT("preanalyse.graph_neighbours", preanalyse.graph_neighbours, 3, 200, "k nearest neighbours kept per point, shared by normal estimation and region growing");
   PM_REAL("segment.smoothness_deg", segment.smoothness_deg, 0.1, 45.0, "region growing: largest normal angle between neighbours [deg]");
   PM_REAL("segment.curvature_threshold", segment.curvature_threshold, 0.0, 1.0, "points above this curvature do not seed growth");
   PM_INT("segment.neighbours", segment.neighbours, 3, 200, "region growing: neighbours per point");
@@ -194,6 +195,9 @@ Status validateConfig(const CompilerConfig& config) {
   }
   if (config.stairs.min_riser_m >= config.stairs.max_riser_m) {
     return Status(StatusCode::kInvalidArgument, "config stairs.min_riser_m must be below stairs.max_riser_m");
+  }
+  if (config.preanalyse.normal_neighbours > config.preanalyse.graph_neighbours) {
+    return Status(StatusCode::kInvalidArgument, "config preanalyse.normal_neighbours must not exceed preanalyse.graph_neighbours");
   }
   if (config.classify.max_traversable_deg >= config.classify.min_vertical_deg) {
     return Status(StatusCode::kInvalidArgument, "config classify.max_traversable_deg must be below classify.min_vertical_deg");

@@ -12,6 +12,32 @@
 namespace planemap::compiler {
 namespace {
 
+/// PCL's region growing fed with the neighbour lists preanalyse already computed, instead of
+/// building a k-d tree and searching every point again.
+class SharedNeighbourRegionGrowing : public pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> {
+ public:
+  SharedNeighbourRegionGrowing(const AnalysedCloud& cloud, int k) : cloud_(cloud), k_(k) {}
+
+ protected:
+  bool prepareForSegmentation() override {
+    if (input_->points.empty() || !normals_ || normals_->points.size() != input_->points.size()) return false;
+    return neighbour_number_ > 0;
+  }
+  void findPointNeighbours() override {
+    const std::size_t n = input_->points.size();
+    const std::size_t stride = static_cast<std::size_t>(cloud_.neighbours_per_point);
+    point_neighbours_.assign(n, pcl::Indices());
+    for (std::size_t i = 0; i < n; ++i) {
+      const int* row = cloud_.neighbours.data() + i * stride;
+      point_neighbours_[i].assign(row, row + k_);
+    }
+  }
+
+ private:
+  const AnalysedCloud& cloud_;
+  int k_;
+};
+
 /// Splits a region into layers along its plane normal wherever the points' distances to the
 /// plane leave a gap wider than layer_gap_m (a slab's top and underside, stray neighbours).
 void splitLayers(const AnalysedCloud& cloud, std::vector<int> idx, const SegmentConfig& config,
@@ -50,7 +76,11 @@ Status segmentRegions(const AnalysedCloud& in, const SegmentConfig& config, Segm
   cloud->width = normals->width = static_cast<std::uint32_t>(cloud->points.size());
   cloud->height = normals->height = 1;
 
-  pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
+  const bool shared = in.neighbours_per_point >= config.neighbours &&
+                      in.neighbours.size() == in.points.size() * static_cast<std::size_t>(in.neighbours_per_point);
+  SharedNeighbourRegionGrowing shared_rg(in, config.neighbours);
+  pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> own_rg;
+  pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal>& rg = shared ? shared_rg : own_rg;
   rg.setMinClusterSize(config.min_cluster_points);
   rg.setMaxClusterSize(std::numeric_limits<int>::max());
   rg.setSearchMethod(pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());

@@ -22,6 +22,10 @@ struct AnalysedCloud {
   PointList points;
   PointList normals;
   std::vector<float> curvature;
+  /// k nearest neighbours of every point, nearest first, itself included (k =
+  /// neighbours_per_point): computed once in preanalyse, reused by region growing.
+  std::vector<int> neighbours;
+  int neighbours_per_point = 0;
 };
 
 /// Region-growing output: clusters of point indices into AnalysedCloud::points.

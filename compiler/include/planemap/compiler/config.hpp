@@ -16,6 +16,7 @@ struct PreanalyseConfig {
   int outlier_neighbours = 12;       ///< statistical outlier removal: neighbours per point
   double outlier_stddev = 3.0;       ///< ... points beyond mean + this * stddev are dropped
   int normal_neighbours = 16;        ///< neighbours for normal estimation (k nearest)
+  int graph_neighbours = 20;         ///< k nearest kept per point for normals and region growing
 };
 
 struct SegmentConfig {
