@@ -2,8 +2,6 @@
 // into one inclined plane, coplanar adjacent planes merged, slab undersides dropped.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <random>
@@ -293,11 +291,6 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
       zhi = std::max(zhi, cloud.points[static_cast<std::size_t>(i)].z());
     }
     const double incl = p.inclination_rad / kDeg;
-    if (std::getenv("PM_DEBUG")) {
-      std::fprintf(stderr, "stair candidate %zu pts incl %.1f rms %.3f dz %.2f area %.2f fill %.2f c %.1f %.1f %.1f\n",
-                   p.indices.size(), incl, p.rms_m, zhi - zlo, detail::projectedArea(cloud, p, kAreaCellM),
-                   fillRatio(cloud, p), p.centroid.x(), p.centroid.y(), p.centroid.z());
-    }
     if (p.indices.size() < 100 || incl < 15.0 || incl > 50.0) return false;
     if (zhi - zlo < config.min_treads * config.min_riser_m + config.min_riser_m) return false;
     if (p.rms_m < 0.01 || p.rms_m > 0.5 * config.max_riser_m) return false;
@@ -417,29 +410,26 @@ Status classifyPlanes(const AnalysedCloud& cloud, const Segments& segments, cons
   return Status::Ok();
 }
 
-int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, const ClassifyConfig& classify,
+int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config,
                 ClassifiedPlanes* planes) {
   std::vector<bool> remove_traversable(planes->traversable.size(), false);
   std::vector<bool> remove_vertical(planes->vertical.size(), false);
   // Tread candidates: near-level, shallow traversable segments.
   std::vector<int> treads;
-  std::vector<double> height;
   for (std::size_t k = 0; k < planes->traversable.size(); ++k) {
     const PlaneCandidate& p = planes->traversable[k];
     if (p.inclination_rad > 10.0 * kDeg) continue;
     if (minorHorizontalExtent(cloud, p.indices) > config.max_tread_depth_m) continue;
     treads.push_back(static_cast<int>(k));
-    if (std::getenv("PM_DEBUG")) std::fprintf(stderr, "tread %zu pts z %.3f c %.2f %.2f\n", p.indices.size(), p.centroid.z(), p.centroid.x(), p.centroid.y());
   }
   // Clutter lying on the planes found so far is theirs; what is left, with the small tread
   // and riser segments, holds the flights whose steps did not segment cleanly.
   absorbClutter(cloud, 0.04, 0.0, 3, 0, planes);
   std::vector<int> pool = planes->clutter;
-  std::vector<bool> in_pool_segment(cloud.points.size(), false);
   for (int t : treads) {
     const PlaneCandidate& p = planes->traversable[static_cast<std::size_t>(t)];
     if (detail::projectedArea(cloud, p, kAreaCellM) >= 1.0) continue;
-    for (int i : p.indices) pool.push_back(i), in_pool_segment[static_cast<std::size_t>(i)] = true;
+    pool.insert(pool.end(), p.indices.begin(), p.indices.end());
   }
   for (const PlaneCandidate& p : planes->vertical) {
     float zlo = 1e30f, zhi = -1e30f;
@@ -448,11 +438,10 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, const Cla
       zhi = std::max(zhi, cloud.points[static_cast<std::size_t>(i)].z());
     }
     if (zhi - zlo > config.max_riser_m + 0.1) continue;
-    for (int i : p.indices) pool.push_back(i), in_pool_segment[static_cast<std::size_t>(i)] = true;
+    pool.insert(pool.end(), p.indices.begin(), p.indices.end());
   }
   std::sort(pool.begin(), pool.end());
   std::vector<PlaneCandidate> stairs = stairsFromClutter(cloud, config, &pool);
-  (void)in_pool_segment;
   {
     std::vector<bool> used(cloud.points.size(), false);
     for (const PlaneCandidate& st : stairs) {
@@ -501,7 +490,6 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, const Cla
     }
   }
   detail::DisjointSets sets(treads.size());
-  std::vector<std::vector<int>> neighbours(treads.size());
   for (const auto& [key, slots] : grid) {
     const int x = static_cast<int>((key << 43) >> 43), y = static_cast<int>((key << 22) >> 43);
     for (int dx = -1; dx <= 1; ++dx) {
@@ -582,7 +570,6 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, const Cla
   for (PlaneCandidate& s : stairs) kept.push_back(std::move(s));
   planes->traversable.swap(kept);
   planes->vertical.swap(kept_vertical);
-  (void)classify;
   // Edge points of treads and risers (blended normals) are left as clutter by region
   // growing: they belong to the flight.
   absorbClutter(cloud, 0.0, config.max_riser_m * 0.6, 0, 2, planes);

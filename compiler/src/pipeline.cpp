@@ -58,7 +58,7 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
                                std::to_string(planes.clutter.size()) + " clutter points");
 
   timer.start();
-  report->stair_flights = mergeStairs(analysed, config.stairs, config.classify, &planes);
+  report->stair_flights = mergeStairs(analysed, config.stairs, &planes);
   timer.finish("stairs", std::to_string(report->stair_flights) + " stair flights merged");
 
   timer.start();

@@ -22,7 +22,7 @@ Status classifyPlanes(const AnalysedCloud& cloud, const Segments& segments, cons
 
 /// Merges the treads (and risers) of each stair flight into one inclined stair plane.
 /// Returns the number of flights found.
-int mergeStairs(const AnalysedCloud& cloud, const StairConfig& stairs, const ClassifyConfig& classify,
+int mergeStairs(const AnalysedCloud& cloud, const StairConfig& stairs,
                 ClassifiedPlanes* planes);
 
 /// Merges coplanar adjacent traversable planes; then drops slab undersides (of two close
