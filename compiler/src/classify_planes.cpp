@@ -211,16 +211,16 @@ void trimLaterally(const AnalysedCloud& cloud, PlaneCandidate* p) {
   trimAlong(cloud, p->normal.cross(ascent), 0.3, p);
 }
 
-/// Keeps the largest 3D-connected part (0.1 m cells) of the points.
-void keepLargestComponent(const AnalysedCloud& cloud, std::vector<int>* idx) {
-  if (idx->empty()) return;
+/// The points grouped into 3D-connected parts (points in the same or touching 0.1 m cells),
+/// each group in input order; groups ordered by their first point.
+std::vector<std::vector<int>> connectedGroups(const AnalysedCloud& cloud, const std::vector<int>& idx) {
   const double cell = 0.1;
-  std::unordered_map<std::int64_t, std::vector<int>> cells;
-  for (std::size_t k = 0; k < idx->size(); ++k) {
-    const Point3f& q = cloud.points[static_cast<std::size_t>((*idx)[k])];
+  std::unordered_map<std::int64_t, std::vector<int>> cells;  // cell -> slots into idx
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const Point3f& q = cloud.points[static_cast<std::size_t>(idx[k])];
     cells[cellKey(cellIndex(q.x(), cell), cellIndex(q.y(), cell), cellIndex(q.z(), cell))].push_back(static_cast<int>(k));
   }
-  detail::DisjointSets sets(idx->size());
+  detail::DisjointSets sets(idx.size());
   for (const auto& [key, slots] : cells) {
     for (std::size_t k = 1; k < slots.size(); ++k) sets.unite(slots[0], slots[k]);
     const int x = static_cast<int>((key << 43) >> 43), y = static_cast<int>((key << 22) >> 43), z = static_cast<int>((key << 1) >> 43);
@@ -229,17 +229,22 @@ void keepLargestComponent(const AnalysedCloud& cloud, std::vector<int>* idx) {
       if (it != cells.end()) sets.unite(slots[0], it->second[0]);
     }
   }
-  std::map<int, int> sizes;
-  for (std::size_t k = 0; k < idx->size(); ++k) sizes[sets.find(static_cast<int>(k))]++;
-  int best = -1, best_size = -1;
-  for (const auto& [root, n] : sizes) {
-    if (n > best_size) best = root, best_size = n;
+  std::map<int, std::vector<int>> groups;  // root (its smallest slot) -> members
+  for (std::size_t k = 0; k < idx.size(); ++k) groups[sets.find(static_cast<int>(k))].push_back(idx[k]);
+  std::vector<std::vector<int>> out;
+  for (auto& [root, members] : groups) out.push_back(std::move(members));
+  return out;
+}
+
+/// Keeps the largest 3D-connected part of the points.
+void keepLargestComponent(const AnalysedCloud& cloud, std::vector<int>* idx) {
+  if (idx->empty()) return;
+  std::vector<std::vector<int>> groups = connectedGroups(cloud, *idx);
+  std::size_t best = 0;
+  for (std::size_t g = 1; g < groups.size(); ++g) {
+    if (groups[g].size() > groups[best].size()) best = g;
   }
-  std::vector<int> kept;
-  for (std::size_t k = 0; k < idx->size(); ++k) {
-    if (sets.find(static_cast<int>(k)) == best) kept.push_back((*idx)[k]);
-  }
-  idx->swap(kept);
+  idx->swap(groups[best]);
 }
 
 /// Fraction of the flight's bounding rectangle (ascent x lateral) that its points cover.
@@ -264,23 +269,7 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
                                               std::vector<int>* clutter) {
   std::vector<PlaneCandidate> flights;
   if (clutter->size() < 50) return flights;
-  const double cell = 0.1;
-  std::unordered_map<std::int64_t, std::vector<int>> cells;  // cell -> slots into clutter
-  for (std::size_t k = 0; k < clutter->size(); ++k) {
-    const Point3f& q = cloud.points[static_cast<std::size_t>((*clutter)[k])];
-    cells[cellKey(cellIndex(q.x(), cell), cellIndex(q.y(), cell), cellIndex(q.z(), cell))].push_back(static_cast<int>(k));
-  }
-  detail::DisjointSets sets(clutter->size());
-  for (const auto& [key, slots] : cells) {
-    for (std::size_t k = 1; k < slots.size(); ++k) sets.unite(slots[0], slots[k]);
-    const int x = static_cast<int>((key << 43) >> 43), y = static_cast<int>((key << 22) >> 43), z = static_cast<int>((key << 1) >> 43);
-    for (int d = 0; d < 27; ++d) {
-      const auto it = cells.find(cellKey(x + d % 3 - 1, y + (d / 3) % 3 - 1, z + d / 9 - 1));
-      if (it != cells.end()) sets.unite(slots[0], it->second[0]);
-    }
-  }
-  std::map<int, std::vector<int>> groups;
-  for (std::size_t k = 0; k < clutter->size(); ++k) groups[sets.find(static_cast<int>(k))].push_back((*clutter)[k]);
+  const std::vector<std::vector<int>> groups = connectedGroups(cloud, *clutter);
   std::vector<bool> used(cloud.points.size(), false);
   std::mt19937 rng(1);  // fixed seed: the same cloud gives the same map
   const double band = 0.6 * config.max_riser_m;
@@ -301,7 +290,7 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
     flights.push_back(p);
     return true;
   };
-  for (auto& [root, group] : groups) {
+  for (const std::vector<int>& group : groups) {
     if (group.size() < 100) continue;
     {  // A group holding one flight: fit, trim what is far off (posts, rails), refit.
       PlaneCandidate p;

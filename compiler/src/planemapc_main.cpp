@@ -39,21 +39,28 @@ double safeAreaM2(const planemap::Plane& p) {
 
 nlohmann::json vec3(const planemap::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
+/// The defaults, then the YAML file if given, then each --set in order.
+Status loadConfig(const std::string& config_file, const std::vector<std::string>& sets, pc::CompilerConfig* config) {
+  if (!config_file.empty()) {
+    std::ifstream in(config_file);
+    if (!in) return Status(planemap::StatusCode::kNotFound, "cannot read config file '" + config_file + "'");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const Status s = pc::applyConfigYaml(ss.str(), config_file, config);
+    if (!s.ok()) return s;
+  }
+  for (const std::string& a : sets) {
+    const Status s = pc::applyConfigOverride(a, config);
+    if (!s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
 int runBuild(const std::vector<std::string>& inputs, const std::string& output, const std::string& config_file,
              const std::vector<std::string>& sets, bool verbose, bool quiet) {
   pc::CompilerConfig config;
-  if (!config_file.empty()) {
-    std::ifstream in(config_file);
-    if (!in) return fail("cannot read config file '" + config_file + "'");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const Status s = pc::applyConfigYaml(ss.str(), config_file, &config);
-    if (!s.ok()) return fail(s.message());
-  }
-  for (const std::string& a : sets) {
-    const Status s = pc::applyConfigOverride(a, &config);
-    if (!s.ok()) return fail(s.message());
-  }
+  const Status config_status = loadConfig(config_file, sets, &config);
+  if (!config_status.ok()) return fail(config_status.message());
   if (verbose) std::printf("config:\n%s", pc::configToYaml(config).c_str());
   const bool tty = ::isatty(STDOUT_FILENO);
   auto on_stage = [&](const pc::StageReport& r) {
@@ -184,18 +191,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     pc::CompilerConfig config;
-    if (!config_file.empty()) {
-      std::ifstream in(config_file);
-      if (!in) return fail("cannot read config file '" + config_file + "'");
-      std::stringstream ss;
-      ss << in.rdbuf();
-      const Status s = pc::applyConfigYaml(ss.str(), config_file, &config);
-      if (!s.ok()) return fail(s.message());
-    }
-    for (const std::string& a : sets) {
-      const Status s = pc::applyConfigOverride(a, &config);
-      if (!s.ok()) return fail(s.message());
-    }
+    const Status config_status = loadConfig(config_file, sets, &config);
+    if (!config_status.ok()) return fail(config_status.message());
     std::printf("%s", pc::configToYaml(config).c_str());
     return 0;
   }
