@@ -10,6 +10,7 @@ add_library(planemap_common
   src/map_layout.cpp
   src/map_io.cpp
   src/geometry.cpp
+  src/grid_search.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/map_layout_text.cpp")
 add_library(planemap::common ALIAS planemap_common)
 set_target_properties(planemap_common PROPERTIES EXPORT_NAME common OUTPUT_NAME planemap_common)

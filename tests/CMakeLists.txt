@@ -45,3 +45,14 @@ if(TARGET planemap_compiler)
   target_link_libraries(planemap-bench-compile PRIVATE planemap::compiler planemap_scenes)
   planemap_set_warnings(planemap-bench-compile)
 endif()
+
+if(TARGET planemap_runtime)
+  add_executable(runtime_link_probe runtime_link_probe.cpp)
+  target_link_libraries(runtime_link_probe PRIVATE planemap::runtime)
+  add_test(NAME runtime_links_no_compiler_libraries
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_runtime_links.sh" $<TARGET_FILE:runtime_link_probe>)
+  if(TARGET planemap_compiler)
+    planemap_add_test(test_runtime_search SOURCES test_runtime_search.cpp
+                      LIBS planemap::runtime planemap::compiler planemap_scenes)
+  endif()
+endif()

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 
+#include "planemap/common/grid_search.hpp"
 #include "planemap/compiler/stages.hpp"
 
 namespace planemap::compiler {
@@ -17,36 +17,6 @@ double esdfAt(const Plane& p, const Vec3& x) {
   int r, c;
   if (!p.grid.cellOf(q.head<2>(), &r, &c)) return -std::numeric_limits<double>::infinity();
   return p.grid.esdf_m[p.grid.index(r, c)];
-}
-
-/// Shortest 8-connected path lengths [m] from one cell to all cells with ESDF >= clearance.
-std::vector<double> dijkstra(const PlaneGrid& g, int start, double clearance) {
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> dist(g.size(), inf);
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-  dist[static_cast<std::size_t>(start)] = 0.0;
-  open.emplace(0.0, start);
-  const int dr[8] = {-1, 1, 0, 0, -1, -1, 1, 1}, dc[8] = {0, 0, -1, 1, -1, 1, -1, 1};
-  const double step[8] = {1, 1, 1, 1, M_SQRT2, M_SQRT2, M_SQRT2, M_SQRT2};
-  while (!open.empty()) {
-    const auto [d, cell] = open.top();
-    open.pop();
-    if (d > dist[static_cast<std::size_t>(cell)]) continue;
-    const int r = cell / g.cols, c = cell % g.cols;
-    for (int k = 0; k < 8; ++k) {
-      const int rr = r + dr[k], cc = c + dc[k];
-      if (rr < 0 || cc < 0 || rr >= g.rows || cc >= g.cols) continue;
-      const int n = rr * g.cols + cc;
-      if (g.esdf_m[static_cast<std::size_t>(n)] < clearance) continue;
-      const double nd = d + step[k] * g.resolution_m;
-      if (nd < dist[static_cast<std::size_t>(n)]) {
-        dist[static_cast<std::size_t>(n)] = nd;
-        open.emplace(nd, n);
-      }
-    }
-  }
-  return dist;
 }
 
 }  // namespace
@@ -93,7 +63,7 @@ GraphStats buildPlaneGraph(Map* map, const GraphConfig& config, const RobotConfi
     }
     for (std::size_t i = 0; i < verts.size(); ++i) {
       if (i + 1 == verts.size()) break;
-      const std::vector<double> dist = dijkstra(p.grid, cells[i], clearance);
+      const std::vector<double> dist = gridDistances(p.grid, cells[i], clearance);
       for (std::size_t j = i + 1; j < verts.size(); ++j) {
         const double d = dist[static_cast<std::size_t>(cells[j])];
         if (std::isfinite(d)) map->edges.push_back(GraphEdge{verts[i], verts[j], static_cast<int>(pi), d});

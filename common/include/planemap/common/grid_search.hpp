@@ -1,0 +1,18 @@
+#pragma once
+// Shortest paths on a plane's grid, shared by the compiler (graph edges) and the runtime
+// (start and goal legs).
+#include <vector>
+
+#include "planemap/common/map.hpp"
+
+namespace planemap {
+
+/// Shortest 8-connected path length [m] from cell index `from` to every cell of `grid`, through
+/// cells whose ESDF is at least `clearance_m`; +inf where unreachable. `parent` (optional)
+/// receives each cell's predecessor (-1 at the source and where unreachable).
+std::vector<double> gridDistances(const PlaneGrid& grid, int from, double clearance_m, std::vector<int>* parent = nullptr);
+
+/// The cells from the source of `parent` to `to`, source first; empty if unreachable.
+std::vector<int> gridPath(const std::vector<int>& parent, int from, int to);
+
+}  // namespace planemap

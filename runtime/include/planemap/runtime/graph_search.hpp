@@ -1,0 +1,29 @@
+#pragma once
+// Search: in-plane grid searches from the start and the goal to the vertices of their planes,
+// then the shortest path over the plane graph (Dijkstra; the paper uses breadth-first search,
+// which ignores the edge costs).
+#include <vector>
+
+#include "planemap/common/map.hpp"
+#include "planemap/runtime/locate.hpp"
+#include "planemap/runtime/plan_status.hpp"
+
+namespace planemap::runtime {
+
+struct SearchConfig {
+  double clearance_m = 0.3;  ///< cells with ESDF below this are not entered [m]
+};
+
+struct SearchResult {
+  std::vector<int> planes;       ///< the planes crossed, in order (start plane first)
+  std::vector<int> vertices;     ///< the graph vertices crossed (one per plane switch)
+  double cost_m = 0.0;           ///< path length [m]
+  Vec3List path;                 ///< the grid path in world coordinates, start to goal
+  std::vector<int> path_plane;   ///< plane of each path point
+};
+
+/// Fills `result`, or returns kStartOccupied, kGoalOccupied or kNoValidPath.
+PlanStatus searchPath(const Map& map, const Location& start, const Location& goal, const SearchConfig& config,
+                      SearchResult* result);
+
+}  // namespace planemap::runtime

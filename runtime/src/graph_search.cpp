@@ -1,0 +1,115 @@
+#include "planemap/runtime/graph_search.hpp"
+
+#include <cmath>
+#include <limits>
+#include <algorithm>
+#include <queue>
+
+#include "planemap/common/grid_search.hpp"
+
+namespace planemap::runtime {
+namespace {
+
+int cellIndexOf(const Plane& p, const Vec3& world) {
+  const Vec3 q = p.world_from_plane.inverse() * world;
+  int r, c;
+  if (!p.grid.cellOf(q.head<2>(), &r, &c)) return -1;
+  return static_cast<int>(p.grid.index(r, c));
+}
+
+/// Appends the grid path of `plane` from cell `from` to `to` to the result as world points.
+void appendLeg(const Map& map, int plane, int from, int to, double clearance, SearchResult* out) {
+  const Plane& p = map.planes[static_cast<std::size_t>(plane)];
+  std::vector<int> parent;
+  gridDistances(p.grid, from, clearance, &parent);
+  for (int cell : gridPath(parent, from, to)) {
+    const Vec2 xy = p.grid.cellCenter(cell / p.grid.cols, cell % p.grid.cols);
+    out->path.push_back(p.world_from_plane * Vec3(xy.x(), xy.y(), 0.0));
+    out->path_plane.push_back(plane);
+  }
+}
+
+}  // namespace
+
+PlanStatus searchPath(const Map& map, const Location& start, const Location& goal, const SearchConfig& config,
+                      SearchResult* result) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const Plane& sp = map.planes[static_cast<std::size_t>(start.plane)];
+  const Plane& gp = map.planes[static_cast<std::size_t>(goal.plane)];
+  const int s_cell = cellIndexOf(sp, start.world), g_cell = cellIndexOf(gp, goal.world);
+  if (s_cell < 0 || sp.grid.esdf_m[static_cast<std::size_t>(s_cell)] < config.clearance_m) return PlanStatus::kStartOccupied;
+  if (g_cell < 0 || gp.grid.esdf_m[static_cast<std::size_t>(g_cell)] < config.clearance_m) return PlanStatus::kGoalOccupied;
+
+  // Nodes: the map's vertices, then the start (V) and the goal (V + 1).
+  const int V = static_cast<int>(map.vertices.size());
+  const int S = V, G = V + 1;
+  struct Arc {
+    int to;
+    double cost;
+    int plane;
+  };
+  std::vector<std::vector<Arc>> arcs(static_cast<std::size_t>(V + 2));
+  for (const GraphEdge& e : map.edges) {
+    arcs[static_cast<std::size_t>(e.vertex_a)].push_back({e.vertex_b, e.cost_m, e.plane});
+    arcs[static_cast<std::size_t>(e.vertex_b)].push_back({e.vertex_a, e.cost_m, e.plane});
+  }
+  auto connectEnd = [&](int node, int plane, int cell, bool incoming) {
+    const Plane& p = map.planes[static_cast<std::size_t>(plane)];
+    const std::vector<double> dist = gridDistances(p.grid, cell, config.clearance_m);
+    for (int v = 0; v < V; ++v) {
+      const Connection& c = map.connections[static_cast<std::size_t>(map.vertices[static_cast<std::size_t>(v)].connection)];
+      if (c.plane_a != plane && c.plane_b != plane) continue;
+      const int vc = cellIndexOf(p, map.vertices[static_cast<std::size_t>(v)].position);
+      if (vc < 0 || !std::isfinite(dist[static_cast<std::size_t>(vc)])) continue;
+      if (incoming) arcs[static_cast<std::size_t>(v)].push_back({node, dist[static_cast<std::size_t>(vc)], plane});
+      else arcs[static_cast<std::size_t>(node)].push_back({v, dist[static_cast<std::size_t>(vc)], plane});
+    }
+    return dist;
+  };
+  const std::vector<double> from_start = connectEnd(S, start.plane, s_cell, false);
+  connectEnd(G, goal.plane, g_cell, true);
+  if (start.plane == goal.plane && std::isfinite(from_start[static_cast<std::size_t>(g_cell)])) {
+    arcs[static_cast<std::size_t>(S)].push_back({G, from_start[static_cast<std::size_t>(g_cell)], start.plane});
+  }
+  // Dijkstra over the plane graph.
+  std::vector<double> dist(static_cast<std::size_t>(V + 2), inf);
+  std::vector<int> prev(static_cast<std::size_t>(V + 2), -1), prev_plane(static_cast<std::size_t>(V + 2), -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  dist[static_cast<std::size_t>(S)] = 0.0;
+  open.emplace(0.0, S);
+  while (!open.empty()) {
+    const auto [d, u] = open.top();
+    open.pop();
+    if (d > dist[static_cast<std::size_t>(u)] || u == G) continue;
+    for (const Arc& a : arcs[static_cast<std::size_t>(u)]) {
+      if (d + a.cost < dist[static_cast<std::size_t>(a.to)]) {
+        dist[static_cast<std::size_t>(a.to)] = d + a.cost;
+        prev[static_cast<std::size_t>(a.to)] = u;
+        prev_plane[static_cast<std::size_t>(a.to)] = a.plane;
+        open.emplace(d + a.cost, a.to);
+      }
+    }
+  }
+  if (!std::isfinite(dist[static_cast<std::size_t>(G)])) return PlanStatus::kNoValidPath;
+
+  SearchResult out;
+  out.cost_m = dist[static_cast<std::size_t>(G)];
+  std::vector<int> nodes;
+  for (int n = G; n >= 0; n = prev[static_cast<std::size_t>(n)]) nodes.push_back(n);
+  std::reverse(nodes.begin(), nodes.end());
+  for (std::size_t k = 1; k < nodes.size(); ++k) {
+    const int a = nodes[k - 1], b = nodes[k];
+    const int plane = prev_plane[static_cast<std::size_t>(b)];
+    if (out.planes.empty() || out.planes.back() != plane) out.planes.push_back(plane);
+    if (b < V) out.vertices.push_back(b);
+    const Plane& p = map.planes[static_cast<std::size_t>(plane)];
+    const int from = a == S ? s_cell : cellIndexOf(p, map.vertices[static_cast<std::size_t>(a)].position);
+    const int to = b == G ? g_cell : cellIndexOf(p, map.vertices[static_cast<std::size_t>(b)].position);
+    appendLeg(map, plane, from, to, config.clearance_m, &out);
+  }
+  *result = std::move(out);
+  return PlanStatus::kOk;
+}
+
+}  // namespace planemap::runtime

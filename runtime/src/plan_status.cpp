@@ -1,0 +1,21 @@
+#include "planemap/runtime/plan_status.hpp"
+
+namespace planemap::runtime {
+
+const char* toString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kOk: return "ok";
+    case PlanStatus::kInvalidInput: return "invalid_input";
+    case PlanStatus::kStartOutsideMap: return "start_outside_map";
+    case PlanStatus::kGoalOutsideMap: return "goal_outside_map";
+    case PlanStatus::kStartOccupied: return "start_occupied";
+    case PlanStatus::kGoalOccupied: return "goal_occupied";
+    case PlanStatus::kNoValidPath: return "no_valid_path";
+    case PlanStatus::kTimedOut: return "timed_out";
+    case PlanStatus::kCancelled: return "cancelled";
+    case PlanStatus::kOptimizationFailed: return "optimization_failed";
+  }
+  return "unknown";
+}
+
+}  // namespace planemap::runtime
