@@ -6,6 +6,7 @@ find_package(CGAL REQUIRED)
 find_path(PLANEMAP_OPENCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
 find_library(PLANEMAP_OPENCV_CORE opencv_core REQUIRED)
 find_library(PLANEMAP_OPENCV_IMGPROC opencv_imgproc REQUIRED)
+find_library(PLANEMAP_OPENCV_IMGCODECS opencv_imgcodecs REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 QUIET CONFIG)
@@ -25,7 +26,8 @@ add_library(planemap_compiler SHARED
   src/esdf.cpp
   src/plane_graph.cpp
   src/pipeline.cpp
-  src/config_yaml.cpp)
+  src/config_yaml.cpp
+  src/render.cpp)
 add_library(planemap::compiler ALIAS planemap_compiler)
 set_target_properties(planemap_compiler PROPERTIES EXPORT_NAME compiler OUTPUT_NAME planemap_compiler)
 target_include_directories(planemap_compiler PUBLIC
@@ -35,7 +37,7 @@ target_include_directories(planemap_compiler SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} 
 target_compile_definitions(planemap_compiler PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(planemap_compiler
   PUBLIC planemap::common
-  PRIVATE ${PCL_LIBRARIES} CGAL::CGAL ${PLANEMAP_OPENCV_IMGPROC} ${PLANEMAP_OPENCV_CORE} yaml-cpp)
+  PRIVATE ${PCL_LIBRARIES} CGAL::CGAL ${PLANEMAP_OPENCV_IMGCODECS} ${PLANEMAP_OPENCV_IMGPROC} ${PLANEMAP_OPENCV_CORE} yaml-cpp)
 planemap_set_warnings(planemap_compiler)
 
 add_executable(planemapc src/planemapc_main.cpp)

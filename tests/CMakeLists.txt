@@ -35,6 +35,9 @@ if(TARGET planemap_compiler)
   planemap_add_test(test_cloud_io SOURCES test_cloud_io.cpp test_support.cpp LIBS planemap::compiler ${PCL_LIBRARIES})
   target_include_directories(test_cloud_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   planemap_add_test(test_real_data SOURCES test_real_data.cpp LIBS planemap::compiler)
+  planemap_add_test(test_render SOURCES test_render.cpp test_support.cpp
+                    LIBS planemap::compiler ${PLANEMAP_OPENCV_IMGCODECS} ${PLANEMAP_OPENCV_CORE})
+  target_include_directories(test_render SYSTEM PRIVATE ${PLANEMAP_OPENCV_INCLUDE_DIR})
   add_test(NAME cli_planemapc COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_planemapc_cli.sh"
            $<TARGET_FILE:planemapc> $<TARGET_FILE:planemap-scenes>)
   set_tests_properties(cli_planemapc PROPERTIES TIMEOUT 600)

@@ -13,6 +13,7 @@
 #include "planemap/common/map_layout.hpp"
 #include "planemap/compiler/config_yaml.hpp"
 #include "planemap/compiler/pipeline.hpp"
+#include "planemap/compiler/render.hpp"
 #include "planemap/version.hpp"
 
 namespace pc = planemap::compiler;
@@ -168,6 +169,12 @@ int main(int argc, char** argv) {
   validate->add_option("map", map_path, "map file")->required();
   validate->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
 
+  std::string render_dir;
+  CLI::App* render = app.add_subcommand("render", "PNG pictures of every plane's state grid and ESDF");
+  render->add_option("map", map_path, "map file")->required();
+  render->add_option("-o,--output-dir", render_dir, "folder for the pictures (must exist)")->required();
+  render->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+
   bool markdown = false;
   CLI::App* config_cmd = app.add_subcommand("config", "print the default config as YAML (a template for --config)");
   config_cmd->add_option("--config", config_file, "print this config file merged over the defaults instead");
@@ -194,6 +201,16 @@ int main(int argc, char** argv) {
     const Status config_status = loadConfig(config_file, sets, &config);
     if (!config_status.ok()) return fail(config_status.message());
     std::printf("%s", pc::configToYaml(config).c_str());
+    return 0;
+  }
+  if (render->parsed()) {
+    planemap::Map map;
+    Status s = planemap::readMap(map_path, &map);
+    if (!s.ok()) return fail(s.message());
+    std::vector<std::string> written;
+    s = pc::renderPlaneImages(map, render_dir, pc::RenderConfig{}, &written);
+    if (!s.ok()) return fail(s.message());
+    for (const std::string& w : written) std::printf("%s\n", w.c_str());
     return 0;
   }
   if (build->parsed()) return runBuild(inputs, output, config_file, sets, verbose, quiet);

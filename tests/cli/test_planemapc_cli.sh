@@ -18,7 +18,9 @@ check "inspect --json has the documented keys" 'for k in planes connections grap
 "$bin" build "$dir/platform.ply" -o "$dir/q.pmap" -q
 check "PLY input works too" '[ -s "$dir/q.pmap" ]'
 check "same input, same map bytes" '"$bin" build "$dir/platform.pcd" -o "$dir/p2.pmap" -q && cmp -s "$dir/p.pmap" "$dir/p2.pmap"'
-for sub in build inspect validate; do
+mkdir "$dir/pics"
+check "render writes a states and an ESDF picture per plane" '"$bin" render "$dir/p.pmap" -o "$dir/pics" >/dev/null && [ -s "$dir/pics/plane_00_states.png" ] && [ -s "$dir/pics/plane_00_esdf.png" ]'
+for sub in build inspect validate render config; do
   check "$sub --help" '"$bin" $sub --help | grep -qi usage'
   check "$sub --version" '"$bin" $sub --version | grep -q "^planemapc [0-9]"'
 done
@@ -51,5 +53,7 @@ expect_error "output folder missing" "does not exist" build "$dir/platform.pcd" 
 printf 'not a map' > "$dir/junk.pmap"
 err=$("$bin" validate "$dir/junk.pmap" 2>&1); rc=$?
 check "validate refuses junk" '[ $rc -ne 0 ] && printf "%s" "$err" | grep -q "not an HDF5 file"'
+err=$("$bin" render "$dir/junk.pmap" -o "$dir/pics" 2>&1); rc=$?
+check "render refuses a bad map, not a picture of garbage" '[ $rc -ne 0 ] && printf "%s" "$err" | grep -q "not an HDF5 file"'
 echo "planemapc CLI: $fails failure(s)"
 [ $fails -eq 0 ]
