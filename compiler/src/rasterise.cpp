@@ -117,15 +117,21 @@ Status rasterisePlanes(const std::vector<PlaneGeometry>& planes, const std::vect
       const Vec2 dir = (b - a).normalized();
       const Vec2 nrm(-dir.y(), dir.x());
       const double len = (b - a).norm();
-      // The other plane lies on the side of the line where its points near the line are.
-      long votes = 0;
-      for (const Vec2& v : other.points2d) {
-        const Vec2 q = (inv * (other.world_from_plane * Vec3(v.x(), v.y(), 0.0))).head<2>();
-        const double along = dir.dot(q - a), across = nrm.dot(q - a);
-        if (along < 0 || along > len || std::abs(across) > config.overlap_depth_m) continue;
-        votes += across > 0 ? 1 : -1;
-      }
-      const double other_side = votes >= 0 ? 1.0 : -1.0;
+      // The other plane lies on the side of the line where its points near the line are and
+      // this plane's are not: the mean side of each plane's nearby points, compared.
+      auto meanSide = [&](const PlaneGeometry& plane) {
+        double sum = 0.0;
+        std::size_t n = 0;
+        for (const Vec2& v : plane.points2d) {
+          const Vec2 q = (inv * (plane.world_from_plane * Vec3(v.x(), v.y(), 0.0))).head<2>();
+          const double along = dir.dot(q - a), across = nrm.dot(q - a);
+          if (along < 0 || along > len || std::abs(across) > config.overlap_depth_m) continue;
+          sum += across > 0 ? 1.0 : -1.0;
+          ++n;
+        }
+        return n ? sum / static_cast<double>(n) : 0.0;
+      };
+      const double other_side = meanSide(other) - meanSide(P) >= 0 ? 1.0 : -1.0;
       for (int r = 0; r < g.rows; ++r) {
         for (int c = 0; c < g.cols; ++c) {
           std::uint8_t& s = g.states[g.index(r, c)];
