@@ -1,6 +1,8 @@
 // A single-sided scan of a room sees its ceiling from below: a level, large, traversable-looking
 // plane. It is told from a real upper floor by three things together: nothing leads to it (no
-// connection), a traversable plane lies under most of it, and nothing stands on it.
+// connection), a traversable plane lies under most of it, and nothing stands on it. A "stair"
+// connected to nothing is dropped too: a flight leads somewhere (where walls meet a ceiling,
+// clutter can look like one).
 #include <cmath>
 #include <unordered_set>
 
@@ -20,7 +22,12 @@ int dropCeilings(std::vector<PlaneGeometry>* planes, std::vector<Connection>* co
   std::vector<bool> drop(n, false);
   for (std::size_t i = 0; i < n; ++i) {
     const PlaneGeometry& P = (*planes)[i];
-    if (connected[i] || P.kind != PlaneKind::kFloor || P.points2d.empty()) continue;
+    if (connected[i]) continue;
+    if (P.kind == PlaneKind::kStair) {  // a flight leads from one plane to another, or it is not one
+      drop[i] = true;
+      continue;
+    }
+    if (P.kind != PlaneKind::kFloor || P.points2d.empty()) continue;
     const double z = P.world_from_plane.translation().z();
     // A plane below covering most of it.
     bool covered = false;

@@ -41,9 +41,9 @@ Status computeBoundaries(const AnalysedCloud& cloud, const std::vector<PlaneCand
 /// Connection lines from pairwise intersections of the planes' polygons.
 std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, const ConnectConfig& config);
 
-/// Drops ceilings seen from below: level planes with no connection, a traversable plane below
-/// them (1.5 to 6 m down) under most of their area, and nothing standing on them. Connection
-/// indices are remapped. Returns the number dropped.
+/// Drops ceilings seen from below (level planes with no connection, a traversable plane below
+/// them 1.5 to 6 m down under most of their area, and nothing standing on them) and stair
+/// planes connected to nothing. Connection indices are remapped. Returns the number dropped.
 int dropCeilings(std::vector<PlaneGeometry>* planes, std::vector<Connection>* connections, const PointList& obstacles,
                  const RobotConfig& robot);
 
