@@ -155,12 +155,8 @@ void absorbRisers(const AnalysedCloud& cloud, const StairConfig& config, PlaneCa
   for (std::size_t v = 0; v < vertical->size(); ++v) {
     if ((*removed)[v]) continue;
     PlaneCandidate& p = (*vertical)[v];
-    float zlo = 1e30f, zhi = -1e30f;
-    for (int i : p.indices) {
-      zlo = std::min(zlo, cloud.points[static_cast<std::size_t>(i)].z());
-      zhi = std::max(zhi, cloud.points[static_cast<std::size_t>(i)].z());
-    }
-    if (zhi - zlo > config.max_riser_m + 0.1) continue;
+    const double dz = detail::heightSpan(cloud, p.indices);
+    if (dz > config.max_riser_m + 0.1) continue;
     if (!touches(cloud, stair->indices, p.indices)) continue;
     std::vector<int> rest;
     for (int i : p.indices) {
@@ -223,7 +219,8 @@ std::vector<std::vector<int>> connectedGroups(const AnalysedCloud& cloud, const 
   detail::DisjointSets sets(idx.size());
   for (const auto& [key, slots] : cells) {
     for (std::size_t k = 1; k < slots.size(); ++k) sets.unite(slots[0], slots[k]);
-    const int x = static_cast<int>((key << 43) >> 43), y = static_cast<int>((key << 22) >> 43), z = static_cast<int>((key << 1) >> 43);
+    int x, y, z;
+    detail::cellCoords(key, &x, &y, &z);
     for (int d = 0; d < 27; ++d) {
       const auto it = cells.find(cellKey(x + d % 3 - 1, y + (d / 3) % 3 - 1, z + d / 9 - 1));
       if (it != cells.end()) sets.unite(slots[0], it->second[0]);
@@ -274,14 +271,10 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
   std::mt19937 rng(1);  // fixed seed: the same cloud gives the same map
   const double band = 0.6 * config.max_riser_m;
   auto accept = [&](PlaneCandidate& p) {
-    float zlo = 1e30f, zhi = -1e30f;
-    for (int i : p.indices) {
-      zlo = std::min(zlo, cloud.points[static_cast<std::size_t>(i)].z());
-      zhi = std::max(zhi, cloud.points[static_cast<std::size_t>(i)].z());
-    }
+    const double dz = detail::heightSpan(cloud, p.indices);
     const double incl = p.inclination_rad / kDeg;
     if (p.indices.size() < 100 || incl < 15.0 || incl > 50.0) return false;
-    if (zhi - zlo < config.min_treads * config.min_riser_m + config.min_riser_m) return false;
+    if (dz < config.min_treads * config.min_riser_m + config.min_riser_m) return false;
     if (p.rms_m < 0.01 || p.rms_m > 0.5 * config.max_riser_m) return false;
     if (detail::projectedArea(cloud, p, kAreaCellM) < config.min_flight_area_m2) return false;
     if (fillRatio(cloud, p) < config.min_fill_ratio) return false;
@@ -421,12 +414,8 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config,
     pool.insert(pool.end(), p.indices.begin(), p.indices.end());
   }
   for (const PlaneCandidate& p : planes->vertical) {
-    float zlo = 1e30f, zhi = -1e30f;
-    for (int i : p.indices) {
-      zlo = std::min(zlo, cloud.points[static_cast<std::size_t>(i)].z());
-      zhi = std::max(zhi, cloud.points[static_cast<std::size_t>(i)].z());
-    }
-    if (zhi - zlo > config.max_riser_m + 0.1) continue;
+    const double dz = detail::heightSpan(cloud, p.indices);
+    if (dz > config.max_riser_m + 0.1) continue;
     pool.insert(pool.end(), p.indices.begin(), p.indices.end());
   }
   std::sort(pool.begin(), pool.end());
@@ -480,7 +469,8 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config,
   }
   detail::DisjointSets sets(treads.size());
   for (const auto& [key, slots] : grid) {
-    const int x = static_cast<int>((key << 43) >> 43), y = static_cast<int>((key << 22) >> 43);
+    int x, y, z;
+    detail::cellCoords(key, &x, &y, &z);
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         const auto it = grid.find(cellKey(x + dx, y + dy, 0));

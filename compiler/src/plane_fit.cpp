@@ -44,6 +44,22 @@ std::int64_t cellKey(int x, int y, int z) {
          ((static_cast<std::int64_t>(z) & 0x1fffff) << 42);
 }
 
+void cellCoords(std::int64_t key, int* x, int* y, int* z) {
+  // Each coordinate is a 21-bit two's-complement field: shift it to the top, then back.
+  *x = static_cast<int>((key << 43) >> 43);
+  *y = static_cast<int>((key << 22) >> 43);
+  *z = static_cast<int>((key << 1) >> 43);
+}
+
+double heightSpan(const AnalysedCloud& cloud, const std::vector<int>& idx) {
+  float lo = 1e30f, hi = -1e30f;
+  for (int i : idx) {
+    lo = std::min(lo, cloud.points[static_cast<std::size_t>(i)].z());
+    hi = std::max(hi, cloud.points[static_cast<std::size_t>(i)].z());
+  }
+  return idx.empty() ? 0.0 : static_cast<double>(hi - lo);
+}
+
 std::vector<std::pair<int, int>> adjacentLabels(const AnalysedCloud& cloud, const std::vector<int>& labels,
                                                 double cell_m) {
   std::unordered_map<std::int64_t, std::vector<int>> cells;  // cell -> distinct labels in it
@@ -61,9 +77,8 @@ std::vector<std::pair<int, int>> adjacentLabels(const AnalysedCloud& cloud, cons
     if (seen.insert((static_cast<std::int64_t>(a) << 32) | static_cast<std::uint32_t>(b)).second) pairs.emplace_back(a, b);
   };
   for (const auto& [key, labs] : cells) {
-    const int x = static_cast<int>((key << 43) >> 43);
-    const int y = static_cast<int>((key << 22) >> 43);
-    const int z = static_cast<int>((key << 1) >> 43);
+    int x, y, z;
+    cellCoords(key, &x, &y, &z);
     for (std::size_t i = 0; i < labs.size(); ++i) {
       for (std::size_t j = i + 1; j < labs.size(); ++j) add(labs[i], labs[j]);
     }

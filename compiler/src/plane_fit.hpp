@@ -19,6 +19,11 @@ double projectedArea(const AnalysedCloud& cloud, const PlaneCandidate& plane, do
 /// Integer key of a 3D cell.
 std::int64_t cellKey(int x, int y, int z);
 inline int cellIndex(double v, double cell) { return static_cast<int>(std::floor(v / cell)); }
+/// The cell coordinates packed by cellKey.
+void cellCoords(std::int64_t key, int* x, int* y, int* z);
+
+/// Height (world z) spanned by the points [m].
+double heightSpan(const AnalysedCloud& cloud, const std::vector<int>& idx);
 
 /// Pairs of labels whose points come within about `cell_m` of each other.
 /// labels[i] is the label of point i or -1.

@@ -189,21 +189,16 @@ Status sampleScene(const Scene& scene, const SampleConfig& config, std::vector<E
     solids.push_back(solid);
   }
   std::vector<std::pair<std::size_t, OrientedBox>> boxes;  // solid index, box
+  auto addBox = [&](const OrientedBox& b) {
+    boxes.emplace_back(solids.size(), b);
+    solids.push_back(Solid{});
+    solids.back().box = b;
+  };
   for (const StairSpec& st : scene.stairs) {
-    for (const OrientedBox& b : handrailBoxes(st)) boxes.emplace_back(solids.size(), b), solids.push_back(Solid{}), solids.back().box = b;
+    for (const OrientedBox& b : handrailBoxes(st)) addBox(b);
   }
-  for (const WallSpec& w : scene.walls) {
-    const OrientedBox b = wallBox(w);
-    boxes.emplace_back(solids.size(), b);
-    solids.push_back(Solid{});
-    solids.back().box = b;
-  }
-  for (const BoxSpec& bs : scene.boxes) {
-    const OrientedBox b = boxOf(bs);
-    boxes.emplace_back(solids.size(), b);
-    solids.push_back(Solid{});
-    solids.back().box = b;
-  }
+  for (const WallSpec& w : scene.walls) addBox(wallBox(w));
+  for (const BoxSpec& bs : scene.boxes) addBox(boxOf(bs));
   for (Solid& s : solids) {
     if (s.type == Solid::Type::kBox) s.aabb = boxAabb(s.box);
   }
