@@ -11,7 +11,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 QUIET CONFIG)
 
-add_library(planemap_compiler SHARED
+planemap_add_library(compiler SHARED SOURCES
   src/cloud_io.cpp
   src/sha256.cpp
   src/preanalyse.cpp
@@ -28,17 +28,11 @@ add_library(planemap_compiler SHARED
   src/pipeline.cpp
   src/config_yaml.cpp
   src/render.cpp)
-add_library(planemap::compiler ALIAS planemap_compiler)
-set_target_properties(planemap_compiler PROPERTIES EXPORT_NAME compiler OUTPUT_NAME planemap_compiler)
-target_include_directories(planemap_compiler PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(planemap_compiler SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${PLANEMAP_OPENCV_INCLUDE_DIR})
 target_compile_definitions(planemap_compiler PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(planemap_compiler
   PUBLIC planemap::common
   PRIVATE ${PCL_LIBRARIES} CGAL::CGAL ${PLANEMAP_OPENCV_IMGCODECS} ${PLANEMAP_OPENCV_IMGPROC} ${PLANEMAP_OPENCV_CORE} yaml-cpp)
-planemap_set_warnings(planemap_compiler)
 
 add_executable(planemapc src/planemapc_main.cpp)
 target_link_libraries(planemapc PRIVATE planemap_compiler nlohmann_json::nlohmann_json)
@@ -48,8 +42,4 @@ endif()
 set_target_properties(planemapc PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 planemap_set_warnings(planemapc)
 
-install(TARGETS planemap_compiler planemapc EXPORT planemapTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS planemapc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
