@@ -1,8 +1,36 @@
-# planemap::runtime — what runs on the robot: locate, search (and, coming, the Ipopt
-# trajectory optimisation and the sampler). It links planemap::common and nothing heavier:
+# planemap::runtime — what runs on the robot: locate, search, the Ipopt trajectory
+# optimisation and the sampler. It links planemap::common and Ipopt and nothing heavier:
 # never PCL, CGAL or OpenCV (a test checks its link line).
-planemap_add_library(runtime SOURCES
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+planemap_add_library(runtime SHARED SOURCES
   src/plan_status.cpp
   src/locate.cpp
-  src/graph_search.cpp)
-target_link_libraries(planemap_runtime PUBLIC planemap::common)
+  src/graph_search.cpp
+  src/speed_limit.cpp
+  src/esdf_lookup.cpp
+  src/quintic_hermite.cpp
+  src/trajectory.cpp
+  src/trajectory_check.cpp
+  src/ms_problem.cpp
+  src/ipopt_solve.cpp
+  src/planner.cpp)
+target_link_libraries(planemap_runtime PUBLIC planemap::common PRIVATE PkgConfig::IPOPT)
+
+# planemap-plan: the CLI. yaml-cpp, CLI11 and nlohmann-json are its own dependencies, not the
+# library's.
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 QUIET CONFIG)
+find_package(nlohmann_json 3 REQUIRED)
+add_library(planemap_planner_yaml STATIC tools/planner_config_yaml.cpp)
+target_include_directories(planemap_planner_yaml PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+target_link_libraries(planemap_planner_yaml PUBLIC planemap::runtime PRIVATE yaml-cpp)
+planemap_set_warnings(planemap_planner_yaml)
+add_executable(planemap-plan tools/planemap_plan_main.cpp)
+target_link_libraries(planemap-plan PRIVATE planemap_planner_yaml planemap::runtime nlohmann_json::nlohmann_json)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(planemap-plan PRIVATE CLI11::CLI11)
+endif()
+planemap_set_warnings(planemap-plan)
+install(TARGETS planemap-plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -50,12 +50,15 @@ if(TARGET planemap_compiler)
 endif()
 
 if(TARGET planemap_runtime)
+  planemap_add_test(test_ms_problem SOURCES test_ms_problem.cpp LIBS planemap::runtime)
   add_executable(runtime_link_probe runtime_link_probe.cpp)
   target_link_libraries(runtime_link_probe PRIVATE planemap::runtime)
   add_test(NAME runtime_links_no_compiler_libraries
            COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_runtime_links.sh" $<TARGET_FILE:runtime_link_probe>)
   if(TARGET planemap_compiler)
-    planemap_add_test(test_runtime_search SOURCES test_runtime_search.cpp
+    planemap_add_test(test_runtime_search SOURCES test_runtime_search.cpp compiled_scene.cpp
+                      LIBS planemap::runtime planemap::compiler planemap_scenes)
+    planemap_add_test(test_runtime_plan SOURCES test_runtime_plan.cpp compiled_scene.cpp
                       LIBS planemap::runtime planemap::compiler planemap_scenes)
   endif()
 endif()

@@ -7,37 +7,14 @@
 #include <thread>
 
 #include "planemap/common/grid_search.hpp"
-#include "planemap/compiler/pipeline.hpp"
 #include "planemap/runtime/graph_search.hpp"
-#include "scene.hpp"
+#include "compiled_scene.hpp"
 
 namespace planemap::runtime {
 namespace {
 
-struct Compiled {
-  scenes::Scene scene;
-  Map map;
-};
-
-const Compiled& compiled(const std::string& name) {
-  static std::map<std::string, Compiled> cache;
-  auto it = cache.find(name);
-  if (it != cache.end()) return it->second;
-  Compiled c;
-  std::string text;
-  EXPECT_TRUE(scenes::builtinSceneText(name, &text));
-  EXPECT_TRUE(scenes::parseScene(text, name, &c.scene).ok());
-  scenes::SampleConfig sc;
-  sc.density_per_m2 = 400;
-  sc.noise_m = c.scene.noise_m;
-  std::vector<Eigen::Vector3f> pts;
-  EXPECT_TRUE(scenes::sampleScene(c.scene, sc, &pts).ok());
-  compiler::PointCloud cloud;
-  cloud.points.assign(pts.begin(), pts.end());
-  compiler::CompileReport report;
-  EXPECT_TRUE(compiler::compileCloud(cloud, compiler::CompilerConfig{}, &c.map, &report).ok());
-  return cache.emplace(name, std::move(c)).first->second;
-}
+using Compiled = planemap::testing::CompiledScene;
+const Compiled& compiled(const std::string& name) { return planemap::testing::compiledScene(name); }
 
 /// Oracle: Dijkstra over every free cell of every plane, planes joined wherever a connection
 /// line passes through a free cell of both.

@@ -7,8 +7,8 @@ slabs:
   - {name: level1, polygon: [[0, 13], [25, 13], [25, 25], [0, 25]], z_m: 3.0, thickness_m: 0.3}
   - {name: level2, polygon: [[13, 19], [25, 19], [25, 25], [13, 25]], z_m: 6.0, thickness_m: 0.3}
 ramps:
-  - {name: ramp0, start: [3, 0.5, 0], yaw_deg: 90, run_m: 12.5, rise_m: 3, width_m: 2.5}
-  - {name: ramp1, start: [0.5, 21, 3], yaw_deg: 0, run_m: 12.5, rise_m: 3, width_m: 2.5}
+  - {name: ramp0, start: [3, 1.5, 0], yaw_deg: 90, run_m: 11.5, rise_m: 3, width_m: 2.5}
+  - {name: ramp1, start: [1.5, 21, 3], yaw_deg: 0, run_m: 11.5, rise_m: 3, width_m: 2.5}
 stairs:
   - {name: stair0, start: [20, 8.24, 0], yaw_deg: 90, steps: 18, rise_m: 0.16667, run_m: 0.28, width_m: 1.6}
   - {name: stair1, start: [19, 14.24, 3], yaw_deg: 90, steps: 18, rise_m: 0.16667, run_m: 0.28, width_m: 1.6}

@@ -98,11 +98,15 @@ PlanStatus searchPath(const Map& map, const Location& start, const Location& goa
   std::vector<int> nodes;
   for (int n = G; n >= 0; n = prev[static_cast<std::size_t>(n)]) nodes.push_back(n);
   std::reverse(nodes.begin(), nodes.end());
+  std::vector<int> leg_plane;
+  for (std::size_t k = 1; k < nodes.size(); ++k) leg_plane.push_back(prev_plane[static_cast<std::size_t>(nodes[k])]);
   for (std::size_t k = 1; k < nodes.size(); ++k) {
     const int a = nodes[k - 1], b = nodes[k];
-    const int plane = prev_plane[static_cast<std::size_t>(b)];
+    const int plane = leg_plane[k - 1];
     if (out.planes.empty() || out.planes.back() != plane) out.planes.push_back(plane);
-    if (b < V) out.vertices.push_back(b);
+    // A vertex is a plane switch only if the next leg is on another plane; a path may pass
+    // through a vertex and stay on its plane.
+    if (b < V && k < leg_plane.size() && leg_plane[k] != plane) out.vertices.push_back(b);
     const Plane& p = map.planes[static_cast<std::size_t>(plane)];
     const int from = a == S ? s_cell : cellIndexOf(p, map.vertices[static_cast<std::size_t>(a)].position);
     const int to = b == G ? g_cell : cellIndexOf(p, map.vertices[static_cast<std::size_t>(b)].position);

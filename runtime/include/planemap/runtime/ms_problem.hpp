@@ -1,0 +1,140 @@
+#pragma once
+// The trajectory optimisation of Sec. IV-C/D as a nonlinear program over plain arrays, with
+// analytic first derivatives. Ipopt (runtime/src/ipopt_solve.cpp) drives it; tests drive it
+// against finite differences.
+//
+// Variables, in order:
+//   knots k = 0..M:   θ, θ̇, θ̈, s, ṡ, s̈            (6 per knot; quintic Hermite data, so θ and s are C²)
+//   segments k:       T_k                          (duration, bounded, no bijection needed)
+//   free knots:       x, y in the knot's plane     (multiple shooting: the knots inside a plane's part)
+//   switches:         η_i ∈ [0, 1]                 (crossing point on connection line i, Eq. η)
+// Constraints, per segment (each normalised so that the limit is 1):
+//   shooting (=0):    end − start − Simpson ∫ ṡ (cos, sin)(θ − Δθ) dt, in the plane frame [m]
+//   arc length:       |s_{k+1} − s_k| ≤ max_segment_length_m (keeps the nodes dense along the path)
+//   ESDF (≥ 1):       E(x, y) / d_s at the even Simpson nodes (bilinear ESDF)
+//   coupling (≤ 1):   ±ω/ω_M + v/V(φ)  and  ±ω/ω_M − v/V(φ + π)   at every node (Eq. vmax and C_m±)
+//   acceleration:     |s̈| / a_max ≤ 1                              at every node
+//   stair (≤ 1):      sin²φ / sin²θ_s                              at every node on a stair plane
+// Objective: Σ_k ∫ W_θ θ⃛² + W_s s⃛² dt + ε_T Σ_k T_k.
+#include <vector>
+
+#include "planemap/common/map.hpp"
+#include "planemap/runtime/planner_config.hpp"
+#include "planemap/runtime/trajectory.hpp"
+
+namespace planemap::runtime {
+
+/// What the search hands the optimiser.
+struct MsProblemSpec {
+  std::vector<int> planes;            ///< the plane of each part, in order
+  std::vector<int> connections;       ///< the connection crossed between part i and i + 1
+  std::vector<int> segments_per_part;  ///< how many segments each part has (≥ 1)
+  Vec2 start_xy = Vec2::Zero();  ///< start position in the first plane's frame [m]
+  Vec2 goal_xy = Vec2::Zero();   ///< goal position in the last plane's frame [m]
+  double start_theta = 0.0;      ///< θ at the start (world-yaw-like, continuous) [rad]
+  double start_omega = 0.0;      ///< [rad/s]
+  double start_v = 0.0;          ///< [m/s]
+  double goal_theta = 0.0;       ///< [rad]
+};
+
+class MsProblem {
+ public:
+  MsProblem(const Map& map, MsProblemSpec spec, const RobotLimits& limits, const OptimizerConfig& config);
+
+  int numVariables() const { return num_vars_; }
+  int numConstraints() const { return static_cast<int>(rows_.size()); }
+  int numJacobianNonzeros() const { return static_cast<int>(jac_cols_.size()); }
+  int numSegments() const { return static_cast<int>(segments_.size()); }
+
+  void bounds(double* x_lower, double* x_upper, double* g_lower, double* g_upper) const;
+  /// Objective and (optionally) its gradient.
+  double objective(const double* x, double* gradient) const;
+  /// Constraint values and (optionally) the Jacobian values in the order of jacobianStructure().
+  void constraints(const double* x, double* g, double* jacobian_values) const;
+  void jacobianStructure(int* rows, int* cols) const;
+  /// Hessian of the Lagrangian σ f + Σ λ_r g_r, lower triangle, one dense block per segment
+  /// (blocks overlap at shared knots; Ipopt sums duplicate entries). The values are central
+  /// differences of the analytic gradients, segment by segment.
+  int numHessianNonzeros() const { return static_cast<int>(hess_rows_.size()); }
+  void hessianStructure(int* rows, int* cols) const;
+  void hessianValues(const double* x, double sigma, const double* lambda, double* values) const;
+
+  /// Index helpers for initial guesses and tests.
+  int knotVar(int knot, int component) const { return 6 * knot + component; }  ///< 0..5: θ θ̇ θ̈ s ṡ s̈
+  int durationVar(int segment) const { return 6 * (num_knots_) + segment; }
+  /// First of the two position variables of knot k, or -1 if the knot's position is not free.
+  int positionVar(int knot) const { return knot_pos_var_[static_cast<std::size_t>(knot)]; }
+  int etaVar(int sw) const { return eta_base_ + sw; }
+  int numKnots() const { return num_knots_; }
+  /// Part (index into spec.planes) of segment k.
+  int segmentPart(int segment) const { return segments_[static_cast<std::size_t>(segment)].part; }
+  /// Position of the start and the end of segment k in its plane's frame, for the given x.
+  Vec2 segmentStart(const double* x, int segment) const;
+  Vec2 segmentEnd(const double* x, int segment) const;
+  /// The crossing point of switch i in world coordinates.
+  Vec3 crossingWorld(const double* x, int sw) const;
+  /// Kind of each constraint row, for reporting.
+  enum class RowKind : unsigned char { kShooting, kEsdf, kCoupling, kAccel, kStair, kArcLength };
+  RowKind rowKind(int row) const { return rows_[static_cast<std::size_t>(row)].kind; }
+  int rowSegment(int row) const { return rows_[static_cast<std::size_t>(row)].segment; }
+
+  Trajectory trajectory(const double* x) const;
+  const MsProblemSpec& spec() const { return spec_; }
+
+ private:
+  struct PosRef {        // pos = c + A * x[vars]
+    Vec2 c = Vec2::Zero();
+    Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+    int var[2] = {-1, -1};
+    int nvar = 0;
+  };
+  struct Segment {
+    int part = 0;
+    int plane = 0;
+    double yaw_offset = 0.0;
+    double inclination = 0.0;
+    bool stair = false;
+    PosRef start, end;
+    bool esdf_at_start = false;  // first segment after a plane switch: its node 0 is constrained too
+    std::vector<int> local;  // global indices: 13 dynamics vars, then start vars, then end vars
+    int row_begin = 0, row_end = 0;  // its constraint rows
+    int hess_begin = 0;              // its Hessian block
+  };
+  struct Row {
+    RowKind kind;
+    int segment;
+    int node;       // Simpson node (0..N)
+    int variant;    // shooting: 0 x / 1 y; coupling: 0..3
+    int jac_begin;  // first Jacobian entry
+    int nlocal;     // how many of the segment's local vars it uses (13, 13+start, or all)
+  };
+
+  Vec2 evalPos(const PosRef& ref, const double* x) const;
+  void buildHessianStructure();
+  /// Fills the node quantities of segment k; returns them for the rows.
+  struct NodeEval;
+  void evalSegment(const double* x, int k, std::vector<NodeEval>* nodes) const;
+  void evalRow(const Row& row, const NodeEval& node, const Vec2& start, const Vec2& end, double* value,
+               double* grad, const Vec2* frozen_esdf_gradient) const;
+  /// Segment k's share of the objective and its gradient over the 13 dynamics variables.
+  double segmentObjective(const double* x, int k, double* grad13) const;
+  /// σ ∇f + Σ λ_r ∇g_r over segment k's local variables.
+  void segmentLagrangianGradient(const double* x, int k, double sigma, const double* lambda,
+                                 const std::vector<Vec2>* frozen_esdf_gradients, std::vector<NodeEval>* nodes,
+                                 double* out) const;
+
+  const Map& map_;
+  MsProblemSpec spec_;
+  RobotLimits limits_;
+  OptimizerConfig config_;
+  int num_knots_ = 0;
+  int num_vars_ = 0;
+  int eta_base_ = 0;
+  std::vector<int> knot_pos_var_;
+  std::vector<Segment> segments_;
+  std::vector<Row> rows_;
+  std::vector<int> jac_rows_, jac_cols_;
+  std::vector<int> hess_rows_, hess_cols_;
+};
+
+}  // namespace planemap::runtime

@@ -1,0 +1,54 @@
+#pragma once
+// Everything the planner can be told, with defaults and units in the names. The YAML adapter
+// for these structs lives with the planemap-plan CLI (runtime/tools), so the library itself
+// needs no YAML parser.
+#include "planemap/runtime/locate.hpp"
+
+namespace planemap::runtime {
+
+/// What the robot can do (Sec. IV-D of the paper).
+struct RobotLimits {
+  double v_max_mps = 1.0;          ///< forward speed limit on level ground [m/s]
+  double omega_max_radps = 1.0;    ///< turn rate limit when turning in place, ω_M [rad/s]
+  double accel_max_mps2 = 1.0;     ///< tangential acceleration limit |dv/dt| [m/s^2]
+  /// Speed ratios r(ψ) of Eq. vmax, as the fraction of v_max allowed straight up (rising) or
+  /// straight down (declining) a plane of 30° inclination; linear in the inclination ψ between
+  /// 1 on level ground and this value at 30°, clamped to [min_speed_ratio, 1].
+  double rising_speed_ratio_at_30deg = 0.6;
+  double declining_speed_ratio_at_30deg = 0.5;
+  double min_speed_ratio = 0.1;
+  double stair_heading_max_rad = 0.1745;  ///< θ_s: on stairs the heading stays this close to the ascent line [rad]
+  double safety_distance_m = 0.3;         ///< d_s: ESDF at the robot's centre stays above this [m]
+};
+
+/// How the MS trajectory is laid out and solved.
+struct OptimizerConfig {
+  double segment_length_m = 1.5;    ///< about this much path per polynomial segment [m]
+  double max_segment_length_m = 2.0;  ///< no segment may grow longer than this [m]
+  int min_segments_per_plane = 2;   ///< each plane's part has at least this many segments
+  int simpson_intervals = 16;       ///< Simpson intervals per segment (even); constraints are imposed at its nodes
+  double jerk_weight_yaw = 0.33;    ///< W_θθ of the objective [s^5/rad^2]
+  double jerk_weight_arc = 1.0;     ///< W_ss of the objective [s^5/m^2]
+  double time_weight = 20.0;        ///< ε_T, weight of the duration [1/s]
+  double constraint_margin = 0.01;  ///< constraints are imposed this fraction inside the limits, so that
+                                    ///< the trajectory between the nodes stays within them
+  double clearance_margin_m = 0.03; ///< the nodes keep d_s plus this from obstacles, for the same reason [m]
+  double min_segment_duration_s = 0.2;  ///< [s]
+  double max_segment_duration_s = 4.0;  ///< [s]; with max_segment_length_m it bounds the node spacing
+  double nominal_speed_fraction = 0.5;  ///< the initial guess drives at this fraction of the limit
+  int max_iterations = 300;
+  double tolerance = 1e-5;              ///< Ipopt's tol
+  double constraint_tolerance = 1e-5;   ///< Ipopt's constr_viol_tol [m, normalised constraints]
+  bool exact_hessian = true;            ///< Newton steps with the Hessian (central differences of the analytic
+                                        ///< gradients); false: Ipopt's limited-memory approximation
+  int lbfgs_history = 6;                ///< limited-memory Hessian history
+  bool print_ipopt = false;             ///< Ipopt's own log on stdout
+};
+
+struct PlannerConfig {
+  LocateConfig locate;
+  RobotLimits robot;
+  OptimizerConfig optimizer;
+};
+
+}  // namespace planemap::runtime

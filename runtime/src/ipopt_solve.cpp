@@ -1,0 +1,152 @@
+#include "ipopt_solve.hpp"
+
+#include <algorithm>
+#include <mutex>
+
+#include <IpIpoptApplication.hpp>
+#include <IpIpoptCalculatedQuantities.hpp>
+#include <IpIpoptData.hpp>
+#include <IpTNLP.hpp>
+
+namespace planemap::runtime {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+class MsTnlp : public Ipopt::TNLP {
+ public:
+  MsTnlp(const MsProblem& problem, const std::vector<double>& x0, std::chrono::steady_clock::time_point deadline,
+         bool exact_hessian)
+      : problem_(problem), x0_(x0), deadline_(deadline), exact_hessian_(exact_hessian) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+    n = problem_.numVariables();
+    m = problem_.numConstraints();
+    nnz_jac = problem_.numJacobianNonzeros();
+    nnz_h = exact_hessian_ ? problem_.numHessianNonzeros() : 0;
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index, Number* xl, Number* xu, Index, Number* gl, Number* gu) override {
+    problem_.bounds(xl, xu, gl, gu);
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+    if (init_x) std::copy(x0_.begin(), x0_.begin() + n, x);
+    return true;
+  }
+  bool eval_f(Index, const Number* x, bool, Number& f) override {
+    f = problem_.objective(x, nullptr);
+    return std::isfinite(f);
+  }
+  bool eval_grad_f(Index, const Number* x, bool, Number* grad) override {
+    problem_.objective(x, grad);
+    return true;
+  }
+  bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
+    problem_.constraints(x, g, nullptr);
+    return true;
+  }
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* rows, Index* cols, Number* values) override {
+    if (!values) {
+      problem_.jacobianStructure(rows, cols);
+      return true;
+    }
+    problem_.constraints(x, nullptr, values);
+    return true;
+  }
+  bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool, Index, Index* rows,
+              Index* cols, Number* values) override {
+    if (!values) {
+      problem_.hessianStructure(rows, cols);
+      return true;
+    }
+    problem_.hessianValues(x, sigma, lambda, values);
+    return true;
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number inf_pr, Number, Number, Number, Number,
+                             Number, Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iter;
+    last_inf_pr_ = inf_pr;
+    if (std::chrono::steady_clock::now() > deadline_) {
+      timed_out_ = true;
+      return false;
+    }
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
+                         const Number*, const Number*, Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    x_.assign(x, x + n);
+    objective_ = obj;
+  }
+
+  const MsProblem& problem_;
+  const std::vector<double>& x0_;
+  std::chrono::steady_clock::time_point deadline_;
+  bool exact_hessian_;
+  std::vector<double> x_;
+  double objective_ = 0.0;
+  int iterations_ = 0;
+  double last_inf_pr_ = 0.0;
+  bool timed_out_ = false;
+};
+
+std::mutex& ipoptMutex() {
+  static std::mutex m;
+  return m;
+}
+
+const char* describe(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "solved";
+    case Ipopt::Solved_To_Acceptable_Level: return "solved to the acceptable level";
+    case Ipopt::Infeasible_Problem_Detected: return "the constraints cannot all be met (Ipopt: infeasible problem)";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "search direction became too small";
+    case Ipopt::Diverging_Iterates: return "iterates diverged";
+    case Ipopt::User_Requested_Stop: return "stopped at the deadline";
+    case Ipopt::Maximum_Iterations_Exceeded: return "iteration limit reached";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "CPU time limit reached";
+    case Ipopt::Restoration_Failed: return "restoration phase failed";
+    case Ipopt::Error_In_Step_Computation: return "error in step computation";
+    case Ipopt::Invalid_Number_Detected: return "a non-finite number was computed";
+    default: return "Ipopt failed";
+  }
+}
+
+}  // namespace
+
+IpoptOutcome solveWithIpopt(const MsProblem& problem, const std::vector<double>& x0, const OptimizerConfig& config,
+                            std::chrono::steady_clock::time_point deadline) {
+  IpoptOutcome out;
+  Ipopt::SmartPtr<MsTnlp> nlp = new MsTnlp(problem, x0, deadline, config.exact_hessian);
+  std::lock_guard<std::mutex> lock(ipoptMutex());
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetIntegerValue("print_level", config.print_ipopt ? 5 : 0);
+  app->Options()->SetStringValue("hessian_approximation", config.exact_hessian ? "exact" : "limited-memory");
+  app->Options()->SetIntegerValue("limited_memory_max_history", config.lbfgs_history);
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  app->Options()->SetNumericValue("tol", config.tolerance);
+  app->Options()->SetNumericValue("constr_viol_tol", config.constraint_tolerance);
+  app->Options()->SetNumericValue("acceptable_tol", 1e-3);
+  app->Options()->SetNumericValue("acceptable_constr_viol_tol", 1e-4);
+  app->Options()->SetIntegerValue("acceptable_iter", 5);
+  app->Options()->SetIntegerValue("max_iter", config.max_iterations);
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    out.message = "Ipopt did not initialise";
+    return out;
+  }
+  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
+  out.solved = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  out.timed_out = nlp->timed_out_;
+  out.message = describe(status);
+  out.iterations = nlp->iterations_;
+  out.objective = nlp->objective_;
+  out.max_constraint_violation = nlp->last_inf_pr_;
+  out.x = nlp->x_.empty() ? x0 : nlp->x_;
+  return out;
+}
+
+}  // namespace planemap::runtime

@@ -1,0 +1,47 @@
+#include "planemap/runtime/trajectory_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "planemap/runtime/esdf_lookup.hpp"
+#include "planemap/runtime/speed_limit.hpp"
+
+namespace planemap::runtime {
+
+double TrajectoryCheck::worstViolation() const {
+  return std::max({0.0, max_speed_ratio - 1.0, max_coupling_ratio - 1.0, max_accel_ratio - 1.0, max_stair_ratio - 1.0,
+                   1.0 - min_esdf_ratio});
+}
+
+const char* TrajectoryCheck::worstName() const {
+  const double v[5] = {max_speed_ratio - 1.0, max_coupling_ratio - 1.0, max_accel_ratio - 1.0, max_stair_ratio - 1.0,
+                       1.0 - min_esdf_ratio};
+  const char* names[5] = {"speed", "coupling", "acceleration", "stair heading", "clearance"};
+  return names[std::max_element(v, v + 5) - v];
+}
+
+TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const Map& map, const RobotLimits& limits, double rate_hz) {
+  TrajectoryCheck out;
+  if (trajectory.empty() || rate_hz <= 0.0) return out;
+  const int n = std::max(1, static_cast<int>(std::ceil(trajectory.duration() * rate_hz)));
+  for (int i = 0; i <= n; ++i) {
+    const State s = trajectory.sample(trajectory.duration() * i / n);
+    const Plane& p = map.planes[static_cast<std::size_t>(s.plane)];
+    const double motion = s.v >= 0.0 ? s.heading_in_plane : s.heading_in_plane + M_PI;
+    const double V = speedLimit(limits, p.inclination_rad, motion);
+    out.max_speed_ratio = std::max(out.max_speed_ratio, std::abs(s.v) / V);
+    out.max_coupling_ratio = std::max(out.max_coupling_ratio, std::abs(s.omega) / limits.omega_max_radps + std::abs(s.v) / V);
+    out.max_accel_ratio = std::max(out.max_accel_ratio, std::abs(s.accel) / limits.accel_max_mps2);
+    if (p.kind == PlaneKind::kStair) {
+      const double off = std::abs(std::remainder(s.heading_in_plane, M_PI));  // distance to 0 or π
+      out.max_stair_ratio = std::max(out.max_stair_ratio, off / limits.stair_heading_max_rad);
+    }
+    const Vec2 xy = (p.world_from_plane.inverse() * s.position).head<2>();
+    const double e = esdfBilinear(p.grid, xy) / limits.safety_distance_m;
+    if (e < out.min_esdf_ratio) out.min_esdf_ratio = e, out.min_esdf_time_s = s.t;
+    ++out.samples;
+  }
+  return out;
+}
+
+}  // namespace planemap::runtime

@@ -1,0 +1,193 @@
+// planemap-plan: load a map, plan from a start pose to a goal pose, print the outcome and
+// optionally write the sampled trajectory. Thin: parse flags, build a query, call the planner.
+// Exit 0: planned; 1: bad arguments, config or map; 2: the planner returned a failure status.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "planemap/common/map_io.hpp"
+#include "planemap/runtime/planner.hpp"
+#include "planemap/version.hpp"
+#include "planner_config_yaml.hpp"
+
+namespace rt = planemap::runtime;
+using planemap::Status;
+
+namespace {
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "planemap-plan: error: %s\n", message.c_str());
+  return 1;
+}
+
+/// "x,y,z,yaw" -> pose; false with a message on anything else.
+bool parsePose(const std::string& text, const std::string& what, rt::Pose* pose, std::string* error) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double d = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0') {
+      *error = "--" + what + " '" + text + "': '" + item + "' is not a number";
+      return false;
+    }
+    v.push_back(d);
+  }
+  if (v.size() != 4) {
+    *error = "--" + what + " '" + text + "' must be x,y,z,yaw (metres, radians)";
+    return false;
+  }
+  pose->position = planemap::Vec3(v[0], v[1], v[2]);
+  pose->yaw_rad = v[3];
+  return true;
+}
+
+/// Samples at `rate_hz` as CSV or JSON, written to a temporary file and renamed.
+Status writeTrajectory(const rt::Trajectory& traj, const std::string& path, double rate_hz) {
+  const bool json = path.size() >= 5 && path.substr(path.size() - 5) == ".json";
+  const int n = std::max(1, static_cast<int>(std::ceil(traj.duration() * rate_hz)));
+  std::ostringstream out;
+  nlohmann::json samples = nlohmann::json::array();
+  if (!json) out << "t,plane,x,y,z,yaw,pitch,roll,v,omega,accel\n";
+  out.precision(9);
+  for (int i = 0; i <= n; ++i) {
+    const rt::State s = traj.sample(std::min(traj.duration(), i / rate_hz));
+    if (json) {
+      samples.push_back({{"t", s.t}, {"plane", s.plane}, {"x", s.position.x()}, {"y", s.position.y()},
+                         {"z", s.position.z()}, {"yaw", s.yaw}, {"pitch", s.pitch}, {"roll", s.roll}, {"v", s.v},
+                         {"omega", s.omega}, {"accel", s.accel}});
+    } else {
+      out << s.t << ',' << s.plane << ',' << s.position.x() << ',' << s.position.y() << ',' << s.position.z() << ','
+          << s.yaw << ',' << s.pitch << ',' << s.roll << ',' << s.v << ',' << s.omega << ',' << s.accel << '\n';
+    }
+    if (s.t >= traj.duration()) break;
+  }
+  if (json) out << nlohmann::json{{"rate_hz", rate_hz}, {"duration_s", traj.duration()}, {"samples", samples}}.dump(1) << '\n';
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
+    f << out.str();
+    if (!f.good()) return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"planemap-plan: plan a trajectory on a plane-graph map (.pmap)", "planemap-plan"};
+  app.set_version_flag("--version", std::string("planemap-plan ") + PLANEMAP_VERSION_STRING);
+  std::string map_path, start_text, goal_text, config_file, output;
+  std::vector<std::string> sets;
+  double start_v = 0.0, start_omega = 0.0, rate_hz = 20.0, deadline_ms = 0.0;
+  bool json = false, print_config = false, markdown = false;
+  app.add_option("map", map_path, "map file (.pmap)");
+  app.add_option("--start", start_text, "start pose x,y,z,yaw (world, metres and radians)");
+  app.add_option("--goal", goal_text, "goal pose x,y,z,yaw");
+  app.add_option("--start-v", start_v, "current forward speed, for replanning while moving [m/s]");
+  app.add_option("--start-omega", start_omega, "current turn rate [rad/s]");
+  app.add_option("--deadline-ms", deadline_ms, "give up (status timed_out) after this long; 0 = no deadline");
+  app.add_option("--config", config_file, "planner config YAML (see docs/parameters-runtime.md)");
+  app.add_option("--set", sets, "override one parameter: key=value (repeatable)");
+  app.add_option("-o,--output", output, "write the sampled trajectory: .csv or .json");
+  app.add_option("--rate", rate_hz, "sampling rate of --output [Hz]")->check(CLI::PositiveNumber);
+  app.add_flag("--json", json, "print the outcome as one JSON object");
+  app.add_flag("--print-config", print_config, "print the config (defaults, --config, --set) as YAML and exit");
+  app.add_flag("--markdown", markdown, "print the parameter table of docs/parameters-runtime.md and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  rt::PlannerConfig config;
+  if (!config_file.empty()) {
+    std::ifstream in(config_file);
+    if (!in) return fail("cannot read config file '" + config_file + "'");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const Status s = rt::applyPlannerYaml(ss.str(), config_file, &config);
+    if (!s.ok()) return fail(s.message());
+  }
+  for (const std::string& a : sets) {
+    const Status s = rt::applyPlannerOverride(a, &config);
+    if (!s.ok()) return fail(s.message());
+  }
+  if (markdown) {
+    std::fputs(rt::plannerParametersMarkdown().c_str(), stdout);
+    return 0;
+  }
+  if (print_config) {
+    std::fputs(rt::plannerConfigToYaml(config).c_str(), stdout);
+    return 0;
+  }
+  if (map_path.empty()) return fail("a map file is required (see --help)");
+  if (start_text.empty() || goal_text.empty()) return fail("--start and --goal are required (x,y,z,yaw)");
+  rt::Query query;
+  std::string error;
+  if (!parsePose(start_text, "start", &query.start, &error) || !parsePose(goal_text, "goal", &query.goal, &error))
+    return fail(error);
+  query.start_v_mps = start_v;
+  query.start_omega_radps = start_omega;
+
+  planemap::Map map;
+  const Status loaded = planemap::readMap(map_path, &map);
+  if (!loaded.ok()) return fail(loaded.message());
+  if (deadline_ms > 0.0)
+    query.deadline = std::chrono::steady_clock::now() +
+                     std::chrono::microseconds(static_cast<long long>(deadline_ms * 1000.0));
+  const rt::Planner planner(map, config);
+  const rt::PlanResult r = planner.plan(query);
+  const bool ok = r.status == rt::PlanStatus::kOk;
+  if (json) {
+    nlohmann::json j = {{"status", rt::toString(r.status)},
+                        {"message", r.message},
+                        {"locate_ms", r.timings.locate_ms},
+                        {"search_ms", r.timings.search_ms},
+                        {"optimize_ms", r.timings.optimize_ms},
+                        {"iterations", r.iterations},
+                        {"segments", r.segments},
+                        {"length_m", r.length_m},
+                        {"duration_s", r.duration_s},
+                        {"planes", r.planes},
+                        {"search_length_m", r.search.cost_m},
+                        {"equality_error_m", r.equality_error_m},
+                        {"worst_constraint_violation", r.check.worstViolation()},
+                        {"worst_constraint", r.check.worstName()}};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("status: %s (%s)\n", rt::toString(r.status), r.message.c_str());
+    std::printf("timings: locate %.3f ms, search %.3f ms, optimise %.1f ms\n", r.timings.locate_ms, r.timings.search_ms,
+                r.timings.optimize_ms);
+    if (r.segments > 0)
+      std::printf("ipopt: %d iterations, %d segments, %d variables, %d constraints\n", r.iterations, r.segments,
+                  r.variables, r.constraints);
+    if (ok) {
+      std::printf("trajectory: %.2f m in %.2f s (searched path %.2f m)\n", r.length_m, r.duration_s, r.search.cost_m);
+      std::string planes;
+      for (int p : r.planes) planes += (planes.empty() ? "" : " -> ") + std::to_string(p);
+      std::printf("planes: %s\n", planes.c_str());
+      std::printf("constraints at 50 Hz: speed %.1f%%, coupling %.1f%%, acceleration %.1f%%, stair heading %.1f%%, "
+                  "clearance %.1f%% of d_s (at %.2f s); plane-end error %.2g m\n",
+                  100 * r.check.max_speed_ratio, 100 * r.check.max_coupling_ratio, 100 * r.check.max_accel_ratio,
+                  100 * r.check.max_stair_ratio, 100 * r.check.min_esdf_ratio, r.check.min_esdf_time_s, r.equality_error_m);
+    }
+  }
+  if (!ok) return 2;
+  if (!output.empty()) {
+    const Status w = writeTrajectory(r.trajectory, output, rate_hz);
+    if (!w.ok()) return fail(w.message());
+    if (!json) std::printf("wrote %s\n", output.c_str());
+  }
+  return 0;
+}

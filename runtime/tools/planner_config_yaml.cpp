@@ -1,0 +1,189 @@
+#include "planner_config_yaml.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "planemap/runtime/planner.hpp"
+
+namespace planemap::runtime {
+namespace {
+
+struct Binding {
+  PlannerParameter info;
+  std::function<double*(PlannerConfig&)> real;
+  std::function<int*(PlannerConfig&)> integer;
+  std::function<bool*(PlannerConfig&)> flag;
+};
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+const std::vector<Binding>& bindings() {
+  static const std::vector<Binding> table = [] {
+    std::vector<Binding> b;
+    const PlannerConfig d;
+#define PM_REAL(key, field, lo, hi, help) \
+  b.push_back(Binding{{key, "float", num(d.field), help, lo, hi}, [](PlannerConfig& c) { return &c.field; }, nullptr, nullptr})
+#define PM_INT(key, field, lo, hi, help) \
+  b.push_back(Binding{{key, "int", std::to_string(d.field), help, lo, hi}, nullptr, [](PlannerConfig& c) { return &c.field; }, nullptr})
+#define PM_BOOL(key, field, help) \
+  b.push_back(Binding{{key, "bool", d.field ? "true" : "false", help, 0, 1}, nullptr, nullptr, [](PlannerConfig& c) { return &c.field; }})
+    PM_REAL("locate.above_tolerance_m", locate.above_tolerance_m, 0.0, 5.0, "a pose may float this far above its plane [m]");
+    PM_REAL("locate.below_tolerance_m", locate.below_tolerance_m, 0.0, 5.0, "... or sink this far below it [m]");
+    PM_REAL("robot.v_max_mps", robot.v_max_mps, 0.01, 20.0, "forward speed limit on level ground [m/s]");
+    PM_REAL("robot.omega_max_radps", robot.omega_max_radps, 0.01, 20.0, "turn rate limit when turning in place [rad/s]");
+    PM_REAL("robot.accel_max_mps2", robot.accel_max_mps2, 0.01, 20.0, "tangential acceleration limit [m/s^2]");
+    PM_REAL("robot.rising_speed_ratio_at_30deg", robot.rising_speed_ratio_at_30deg, 0.01, 1.0, "fraction of v_max allowed straight up a 30 deg slope (linear in the inclination)");
+    PM_REAL("robot.declining_speed_ratio_at_30deg", robot.declining_speed_ratio_at_30deg, 0.01, 1.0, "fraction of v_max allowed straight down a 30 deg slope");
+    PM_REAL("robot.min_speed_ratio", robot.min_speed_ratio, 0.01, 1.0, "the ratios never fall below this");
+    PM_REAL("robot.stair_heading_max_rad", robot.stair_heading_max_rad, 0.001, 1.5, "on stairs the heading stays this close to the ascent line [rad]");
+    PM_REAL("robot.safety_distance_m", robot.safety_distance_m, 0.01, 5.0, "ESDF at the robot's centre stays above this; also the search's clearance [m]");
+    PM_REAL("optimizer.segment_length_m", optimizer.segment_length_m, 0.1, 20.0, "about this much path per polynomial segment [m]");
+    PM_REAL("optimizer.max_segment_length_m", optimizer.max_segment_length_m, 0.1, 50.0, "no segment may grow longer than this [m]");
+    PM_INT("optimizer.min_segments_per_plane", optimizer.min_segments_per_plane, 1, 20, "each plane's part has at least this many segments");
+    PM_INT("optimizer.simpson_intervals", optimizer.simpson_intervals, 2, 64, "Simpson intervals per segment (even); constraints are imposed at its nodes");
+    PM_REAL("optimizer.jerk_weight_yaw", optimizer.jerk_weight_yaw, 0.0, 1e6, "W for the yaw jerk [s^5/rad^2]");
+    PM_REAL("optimizer.jerk_weight_arc", optimizer.jerk_weight_arc, 0.0, 1e6, "W for the arc-length jerk [s^5/m^2]");
+    PM_REAL("optimizer.time_weight", optimizer.time_weight, 1e-6, 1e6, "epsilon_T, weight of the duration [1/s]");
+    PM_REAL("optimizer.constraint_margin", optimizer.constraint_margin, 0.0, 0.49, "constraints are imposed this fraction inside their limits");
+    PM_REAL("optimizer.clearance_margin_m", optimizer.clearance_margin_m, 0.0, 1.0, "the nodes keep d_s plus this from obstacles [m]");
+    PM_REAL("optimizer.min_segment_duration_s", optimizer.min_segment_duration_s, 1e-3, 10.0, "shortest segment [s]");
+    PM_REAL("optimizer.max_segment_duration_s", optimizer.max_segment_duration_s, 0.1, 1000.0, "longest segment [s]");
+    PM_REAL("optimizer.nominal_speed_fraction", optimizer.nominal_speed_fraction, 0.01, 1.0, "the initial guess drives at this fraction of the limit");
+    PM_INT("optimizer.max_iterations", optimizer.max_iterations, 1, 100000, "Ipopt iteration limit");
+    PM_REAL("optimizer.tolerance", optimizer.tolerance, 1e-12, 1.0, "Ipopt tol");
+    PM_REAL("optimizer.constraint_tolerance", optimizer.constraint_tolerance, 1e-12, 1.0, "Ipopt constr_viol_tol (shooting residuals in m)");
+    PM_INT("optimizer.lbfgs_history", optimizer.lbfgs_history, 1, 100, "limited-memory Hessian history");
+    PM_BOOL("optimizer.exact_hessian", optimizer.exact_hessian, "Newton steps with the Hessian (central differences of the analytic gradients); false: limited-memory BFGS");
+    PM_BOOL("optimizer.print_ipopt", optimizer.print_ipopt, "print Ipopt's own log");
+#undef PM_REAL
+#undef PM_INT
+#undef PM_BOOL
+    return b;
+  }();
+  return table;
+}
+
+const Binding* find(const std::string& key) {
+  for (const Binding& b : bindings())
+    if (b.info.key == key) return &b;
+  return nullptr;
+}
+
+Status setValue(const Binding& b, const std::string& value, PlannerConfig* config) {
+  const std::string& key = b.info.key;
+  if (b.flag) {
+    if (value == "true" || value == "1") *b.flag(*config) = true;
+    else if (value == "false" || value == "0") *b.flag(*config) = false;
+    else return Status(StatusCode::kInvalidArgument, "config " + key + " = '" + value + "' is not true or false");
+    return Status::Ok();
+  }
+  char* end = nullptr;
+  const double v = std::strtod(value.c_str(), &end);
+  if (value.empty() || end == value.c_str() || *end != '\0' || !std::isfinite(v))
+    return Status(StatusCode::kInvalidArgument, "config " + key + " = '" + value + "' is not a number");
+  if (v < b.info.min || v > b.info.max)
+    return Status(StatusCode::kInvalidArgument,
+                  "config " + key + " = " + value + " is outside [" + num(b.info.min) + ", " + num(b.info.max) + "]");
+  if (b.integer) {
+    if (v != std::floor(v)) return Status(StatusCode::kInvalidArgument, "config " + key + " = " + value + " must be a whole number");
+    *b.integer(*config) = static_cast<int>(v);
+  } else {
+    *b.real(*config) = v;
+  }
+  return Status::Ok();
+}
+
+Status applyNode(const YAML::Node& node, const std::string& prefix, PlannerConfig* config) {
+  if (!node.IsMap()) return Status(StatusCode::kInvalidArgument, "config " + (prefix.empty() ? "file" : prefix) + " must be a mapping");
+  for (const auto& kv : node) {
+    const std::string key = prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
+    if (kv.second.IsMap()) {
+      const Status s = applyNode(kv.second, key, config);
+      if (!s.ok()) return s;
+      continue;
+    }
+    const Binding* b = find(key);
+    if (!b) return Status(StatusCode::kInvalidArgument, "config has an unknown key '" + key + "'");
+    if (!kv.second.IsScalar()) return Status(StatusCode::kInvalidArgument, "config " + key + " must be a single value");
+    const Status s = setValue(*b, kv.second.as<std::string>(), config);
+    if (!s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+std::vector<PlannerParameter> plannerParameters() {
+  std::vector<PlannerParameter> out;
+  for (const Binding& b : bindings()) out.push_back(b.info);
+  return out;
+}
+
+Status applyPlannerYaml(const std::string& yaml_text, const std::string& source, PlannerConfig* config) {
+  PlannerConfig next = *config;
+  try {
+    const YAML::Node root = YAML::Load(yaml_text);
+    if (!root.IsNull()) {
+      const Status s = applyNode(root, "", &next);
+      if (!s.ok()) return Status(s.code(), source + ": " + s.message());
+    }
+  } catch (const YAML::Exception& e) {
+    return Status(StatusCode::kBadFormat, source + ": YAML error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  const Status v = validatePlannerConfig(next);
+  if (!v.ok()) return Status(v.code(), source + ": " + v.message());
+  *config = next;
+  return Status::Ok();
+}
+
+Status applyPlannerOverride(const std::string& assignment, PlannerConfig* config) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) return Status(StatusCode::kInvalidArgument, "--set '" + assignment + "' is not key=value");
+  const Binding* b = find(assignment.substr(0, eq));
+  if (!b) return Status(StatusCode::kInvalidArgument, "--set: unknown config key '" + assignment.substr(0, eq) + "'");
+  PlannerConfig next = *config;
+  Status s = setValue(*b, assignment.substr(eq + 1), &next);
+  if (s.ok()) s = validatePlannerConfig(next);
+  if (!s.ok()) return s;
+  *config = next;
+  return Status::Ok();
+}
+
+std::string plannerConfigToYaml(const PlannerConfig& config) {
+  PlannerConfig copy = config;
+  std::ostringstream out;
+  std::string section;
+  for (const Binding& b : bindings()) {
+    const std::string& key = b.info.key;
+    const std::string head = key.substr(0, key.find('.')), leaf = key.substr(key.find('.') + 1);
+    if (head != section) out << head << ":\n", section = head;
+    out << "  " << leaf << ": ";
+    if (b.real) out << num(*b.real(copy));
+    else if (b.integer) out << *b.integer(copy);
+    else out << (*b.flag(copy) ? "true" : "false");
+    out << "  # " << b.info.help << "\n";
+  }
+  return out.str();
+}
+
+std::string plannerParametersMarkdown() {
+  std::ostringstream out;
+  out << "| key | type | default | range | meaning |\n|---|---|---|---|---|\n";
+  for (const Binding& b : bindings()) {
+    out << "| `" << b.info.key << "` | " << b.info.type << " | " << b.info.default_value << " | ";
+    if (b.flag) out << "true/false";
+    else out << num(b.info.min) << " .. " << num(b.info.max);
+    out << " | " << b.info.help << " |\n";
+  }
+  return out.str();
+}
+
+}  // namespace planemap::runtime

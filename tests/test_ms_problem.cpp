@@ -1,0 +1,203 @@
+// The trajectory NLP: every analytic derivative against central finite differences, on a
+// hand-made two-plane map; the quintic Hermite basis and the sampler against their definitions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "planemap/common/geometry.hpp"
+#include "planemap/runtime/esdf_lookup.hpp"
+#include "planemap/runtime/ms_problem.hpp"
+#include "planemap/runtime/speed_limit.hpp"
+
+namespace planemap::runtime {
+namespace {
+
+PlaneGrid linearGrid(double a, double bx, double by) {
+  PlaneGrid g;
+  g.origin_m = Vec2(-5, -5);
+  g.resolution_m = 0.1;
+  g.rows = g.cols = 100;
+  g.states.assign(g.size(), static_cast<std::uint8_t>(CellState::kSafe));
+  g.esdf_m.resize(g.size());
+  for (int r = 0; r < g.rows; ++r)
+    for (int c = 0; c < g.cols; ++c) {
+      const Vec2 p = g.cellCenter(r, c);
+      g.esdf_m[g.index(r, c)] = static_cast<float>(a + bx * p.x() + by * p.y());
+    }
+  return g;
+}
+
+/// A level floor around the origin and a 15° stair rising along +x from the line x = 2.
+Map twoPlaneMap() {
+  Map map;
+  Plane floor;
+  floor.id = 0;
+  floor.world_from_plane = makePlaneFrame(Vec3::UnitZ(), Vec3(1, 1, 0), Vec3(0, 0, 0));
+  floor.grid = linearGrid(1.0, 0.05, -0.03);
+  Plane stair;
+  stair.id = 1;
+  stair.kind = PlaneKind::kStair;
+  const double a = 15.0 * M_PI / 180.0;
+  stair.inclination_rad = a;
+  const Vec3 n(-std::sin(a), 0, std::cos(a));
+  stair.world_from_plane = makePlaneFrame(n, ascentDirection(n), Vec3(3, 0, std::tan(a)));
+  stair.grid = linearGrid(0.8, -0.02, 0.04);
+  map.planes = {floor, stair};
+  Connection c;
+  c.plane_a = 0;
+  c.plane_b = 1;
+  c.endpoint0 = Vec3(2, -1, 0);
+  c.endpoint1 = Vec3(2, 1, 0);
+  map.connections = {c};
+  return map;
+}
+
+struct Fixture {
+  Map map = twoPlaneMap();
+  RobotLimits limits;
+  OptimizerConfig config;
+  MsProblemSpec spec;
+  Fixture() {
+    spec.planes = {0, 1};
+    spec.connections = {0};
+    spec.segments_per_part = {3, 2};
+    spec.start_xy = (map.planes[0].world_from_plane.inverse() * Vec3(-1, 0.3, 0)).head<2>();
+    spec.goal_xy = (map.planes[1].world_from_plane.inverse() * Vec3(4.5, -0.2, 0.67)).head<2>();
+    spec.start_theta = 0.2;
+    spec.start_v = 0.3;
+    spec.goal_theta = 0.1;
+  }
+};
+
+std::vector<double> randomPoint(const MsProblem& p, std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> x(static_cast<std::size_t>(p.numVariables()));
+  for (double& v : x) v = 0.5 * u(*rng);
+  for (int k = 0; k < p.numSegments(); ++k) x[static_cast<std::size_t>(p.durationVar(k))] = 1.0 + 0.5 * u(*rng);
+  for (int k = 0; k < p.numKnots(); ++k) x[static_cast<std::size_t>(p.knotVar(k, 3))] = 1.2 * k + 0.3 * u(*rng);
+  x[static_cast<std::size_t>(p.etaVar(0))] = 0.5 + 0.3 * u(*rng);
+  return x;
+}
+
+TEST(MsProblem, ObjectiveGradientMatchesFiniteDifferences) {
+  Fixture f;
+  MsProblem p(f.map, f.spec, f.limits, f.config);
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<double> x = randomPoint(p, &rng);
+    std::vector<double> grad(x.size());
+    p.objective(x.data(), grad.data());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
+      std::vector<double> a = x, b = x;
+      a[i] += h;
+      b[i] -= h;
+      const double fd = (p.objective(a.data(), nullptr) - p.objective(b.data(), nullptr)) / (2 * h);
+      EXPECT_NEAR(grad[i], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "variable " << i;
+    }
+  }
+}
+
+TEST(MsProblem, JacobianMatchesFiniteDifferences) {
+  Fixture f;
+  MsProblem p(f.map, f.spec, f.limits, f.config);
+  const int m = p.numConstraints(), nnz = p.numJacobianNonzeros();
+  std::vector<int> rows(static_cast<std::size_t>(nnz)), cols(static_cast<std::size_t>(nnz));
+  p.jacobianStructure(rows.data(), cols.data());
+  std::mt19937 rng(7);
+  int kinds_seen[5] = {0, 0, 0, 0, 0};
+  for (int trial = 0; trial < 4; ++trial) {
+    std::vector<double> x = randomPoint(p, &rng);
+    std::vector<double> jac(static_cast<std::size_t>(nnz));
+    p.constraints(x.data(), nullptr, jac.data());
+    // Dense FD Jacobian; entries outside the structure must be zero.
+    std::vector<std::vector<double>> dense(static_cast<std::size_t>(m), std::vector<double>(x.size(), 0.0));
+    for (int e = 0; e < nnz; ++e) dense[static_cast<std::size_t>(rows[static_cast<std::size_t>(e)])][static_cast<std::size_t>(cols[static_cast<std::size_t>(e)])] += jac[static_cast<std::size_t>(e)];
+    std::vector<double> ga(static_cast<std::size_t>(m)), gb(static_cast<std::size_t>(m));
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
+      std::vector<double> a = x, b = x;
+      a[i] += h;
+      b[i] -= h;
+      p.constraints(a.data(), ga.data(), nullptr);
+      p.constraints(b.data(), gb.data(), nullptr);
+      for (int r = 0; r < m; ++r) {
+        const double fd = (ga[static_cast<std::size_t>(r)] - gb[static_cast<std::size_t>(r)]) / (2 * h);
+        const double an = dense[static_cast<std::size_t>(r)][i];
+        ASSERT_NEAR(an, fd, 1e-5 * std::max(1.0, std::abs(fd)))
+            << "row " << r << " (kind " << static_cast<int>(p.rowKind(r)) << ") variable " << i;
+        if (std::abs(an) > 0) ++kinds_seen[static_cast<int>(p.rowKind(r))];
+      }
+    }
+  }
+  for (int k = 0; k < 5; ++k) EXPECT_GT(kinds_seen[k], 0) << "constraint kind " << k << " never exercised";
+}
+
+TEST(MsProblem, TrajectoryReproducesKnotDataAndShootingIntegral) {
+  Fixture f;
+  MsProblem p(f.map, f.spec, f.limits, f.config);
+  std::mt19937 rng(11);
+  const std::vector<double> x = randomPoint(p, &rng);
+  const Trajectory t = p.trajectory(x.data());
+  ASSERT_EQ(static_cast<int>(t.segments().size()), p.numSegments());
+  std::vector<double> g(static_cast<std::size_t>(p.numConstraints()));
+  p.constraints(x.data(), g.data(), nullptr);
+  int shoot = 0;
+  for (int k = 0; k < p.numSegments(); ++k) {
+    const TrajectorySegment& s = t.segments()[static_cast<std::size_t>(k)];
+    // At both ends the sampled state equals the knot data.
+    const State a = t.sample(s.t0 + 1e-12), b = t.sample(s.t0 + s.duration - 1e-12);
+    EXPECT_NEAR(a.omega, x[static_cast<std::size_t>(p.knotVar(k, 1))], 1e-6);
+    EXPECT_NEAR(a.v, x[static_cast<std::size_t>(p.knotVar(k, 4))], 1e-6);
+    EXPECT_NEAR(a.accel, x[static_cast<std::size_t>(p.knotVar(k, 5))], 1e-5);
+    EXPECT_NEAR(b.v, x[static_cast<std::size_t>(p.knotVar(k + 1, 4))], 1e-6);
+    EXPECT_NEAR(b.accel, x[static_cast<std::size_t>(p.knotVar(k + 1, 5))], 1e-5);
+    // The end position the sampler integrates = start + (end - start - shooting residual).
+    while (p.rowKind(shoot) != MsProblem::RowKind::kShooting) ++shoot;
+    const Vec2 residual(g[static_cast<std::size_t>(shoot)], g[static_cast<std::size_t>(shoot + 1)]);
+    shoot += 2;
+    const Vec2 integrated = p.segmentEnd(x.data(), k) - residual;
+    const Vec3 world = s.world_from_plane * Vec3(integrated.x(), integrated.y(), 0.0);
+    EXPECT_LT((world - b.position).norm(), 1e-6) << "segment " << k;
+  }
+}
+
+TEST(MsProblem, EsdfBilinearGradientAndExactness) {
+  PlaneGrid g = linearGrid(0.0, 0.0, 0.0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-4.5, 4.5), e(-1.0, 2.0);
+  for (float& v : g.esdf_m) v = static_cast<float>(e(rng));
+  for (int i = 0; i < 200; ++i) {
+    const Vec2 p(u(rng), u(rng));
+    Vec2 grad;
+    esdfBilinear(g, p, &grad);
+    for (int d = 0; d < 2; ++d) {
+      Vec2 a = p, b = p;
+      a[d] += 1e-7;
+      b[d] -= 1e-7;
+      EXPECT_NEAR(grad[d], (esdfBilinear(g, a) - esdfBilinear(g, b)) / 2e-7, 1e-4);
+    }
+  }
+  // At a cell centre the value is the cell's.
+  EXPECT_NEAR(esdfBilinear(g, g.cellCenter(40, 61)), g.esdf_m[g.index(40, 61)], 1e-9);
+  // Outside the grid it keeps falling.
+  EXPECT_LT(esdfBilinear(g, Vec2(-7, 0)), esdfBilinear(g, Vec2(-6, 0)));
+}
+
+TEST(SpeedLimit, HalfEllipsesAndDerivative) {
+  RobotLimits l;
+  const double a30 = M_PI / 6;
+  EXPECT_NEAR(speedLimit(l, a30, 0.0), l.v_max_mps * l.rising_speed_ratio_at_30deg, 1e-12);
+  EXPECT_NEAR(speedLimit(l, a30, M_PI), l.v_max_mps * l.declining_speed_ratio_at_30deg, 1e-12);
+  EXPECT_NEAR(speedLimit(l, a30, M_PI / 2), l.v_max_mps, 1e-12);
+  EXPECT_NEAR(speedLimit(l, 0.0, 1.0), l.v_max_mps, 1e-12);
+  for (double h = -3.1; h < 3.1; h += 0.1) {
+    double d;
+    speedLimit(l, 0.4, h, &d);
+    EXPECT_NEAR(d, (speedLimit(l, 0.4, h + 1e-7) - speedLimit(l, 0.4, h - 1e-7)) / 2e-7, 1e-5) << h;
+  }
+}
+
+}  // namespace
+}  // namespace planemap::runtime

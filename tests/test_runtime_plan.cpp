@@ -1,0 +1,204 @@
+// The planner end to end on compiled synthetic scenes: every named query, its trajectory
+// checked at 50 Hz against every constraint, the plane switches against the connection
+// lines, continuity, the start and goal poses, replanning, bad queries, threads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <thread>
+
+#include "compiled_scene.hpp"
+#include "planemap/common/geometry.hpp"
+#include "planemap/runtime/planner.hpp"
+
+namespace planemap::runtime {
+namespace {
+
+using planemap::testing::compiledScene;
+
+Query queryOf(const scenes::QuerySpec& q) {
+  Query out;
+  out.start.position = q.start.head<3>();
+  out.start.yaw_rad = q.start[3];
+  out.goal.position = q.goal.head<3>();
+  out.goal.yaw_rad = q.goal[3];
+  return out;
+}
+
+double angleDiff(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * M_PI)); }
+
+/// Everything the issue asks of one trajectory; returns the number of failures it reported.
+void checkPlan(const Map& map, const Query& q, const PlanResult& r, const PlannerConfig& config, const std::string& what) {
+  ASSERT_EQ(r.status, PlanStatus::kOk) << what << ": " << r.message;
+  const Trajectory& t = r.trajectory;
+  ASSERT_FALSE(t.empty());
+  // Constraints at 50 Hz, within 1 %.
+  const TrajectoryCheck c = checkTrajectory(t, map, config.robot, 50.0);
+  EXPECT_LE(c.worstViolation(), 0.01) << what << ": " << c.worstName() << " speed " << c.max_speed_ratio << " coupling "
+                                      << c.max_coupling_ratio << " accel " << c.max_accel_ratio << " stair "
+                                      << c.max_stair_ratio << " esdf " << c.min_esdf_ratio;
+  // Start and goal poses.
+  Location s, g;
+  ASSERT_TRUE(locate(map, q.start.position, config.locate, &s));
+  ASSERT_TRUE(locate(map, q.goal.position, config.locate, &g));
+  const State a = t.sample(0.0), b = t.sample(t.duration());
+  EXPECT_LT((a.position - s.world).norm(), 0.01) << what;
+  EXPECT_LT((b.position - g.world).norm(), 0.01) << what;
+  EXPECT_LT(angleDiff(a.yaw, q.start.yaw_rad), 1.0 * M_PI / 180) << what;
+  EXPECT_LT(angleDiff(b.yaw, q.goal.yaw_rad), 1.0 * M_PI / 180) << what;
+  EXPECT_NEAR(b.v, 0.0, 1e-6) << what;
+  EXPECT_NEAR(b.omega, 0.0, 1e-6) << what;
+  // Plane switches: on the connection line within 1 cm, continuous position, yaw, v, ω.
+  const auto& segs = t.segments();
+  int switches = 0;
+  for (std::size_t k = 1; k < segs.size(); ++k) {
+    const double ts = segs[k].t0;
+    const State before = t.sample(ts - 1e-9), after = t.sample(ts + 1e-9);
+    EXPECT_LT((before.position - after.position).norm(), 0.01) << what << " knot " << k;
+    EXPECT_NEAR(before.v, after.v, 1e-6) << what << " knot " << k;
+    EXPECT_NEAR(before.omega, after.omega, 1e-6) << what << " knot " << k;
+    if (segs[k].plane == segs[k - 1].plane) {
+      EXPECT_LT(angleDiff(before.yaw, after.yaw), 1e-4) << what << " knot " << k;
+      continue;
+    }
+    ++switches;
+    // The heading's world yaw is continuous up to the inclined plane's projection (< 2°).
+    EXPECT_LT(angleDiff(before.yaw, after.yaw), 2.0 * M_PI / 180) << what << " switch at knot " << k;
+    double best = 1e9;
+    for (const Connection& cn : map.connections) {
+      const bool joins = (cn.plane_a == segs[k - 1].plane && cn.plane_b == segs[k].plane) ||
+                         (cn.plane_b == segs[k - 1].plane && cn.plane_a == segs[k].plane);
+      if (joins) best = std::min(best, distanceToSegment(before.position, cn.endpoint0, cn.endpoint1));
+    }
+    EXPECT_LT(best, 0.01) << what << " switch at knot " << k << " is " << best << " m off the line";
+  }
+  EXPECT_EQ(switches + 1, static_cast<int>(r.planes.size())) << what;
+}
+
+struct Case {
+  const char* scene;
+  const char* reason;  // non-null: a known gap of the compiler, planned but not asserted
+};
+
+// Known compiler gaps (docs/compiler-results.md): building's lowest flight has no in-plane
+// edge; planes' stair_b and most spiral flights are not found.
+const Case kCases[] = {{"multilayer", nullptr},
+                       {"platform", nullptr},
+                       {"building", "the lowest flight lacks its graph edge (issue 3)"},
+                       {"planes", "stair_b is not found (issue 3)"},
+                       {"spiral_stairs", "most short flights are not found (issue 3)"}};
+
+TEST(RuntimePlan, EveryNamedQueryOfEveryScene) {
+  PlannerConfig config;
+  for (const Case& sc : kCases) {
+    const auto& c = compiledScene(sc.scene);
+    const Planner planner(c.map, config);
+    for (const scenes::QuerySpec& qs : c.scene.queries) {
+      const Query q = queryOf(qs);
+      const PlanResult r = planner.plan(q);
+      const std::string what = std::string(sc.scene) + "/" + qs.name;
+      std::printf("%-28s %-20s search %6.2f ms  optimise %7.1f ms  %3d it  %5.2f m  %5.2f s  worst %5.1f%% (%s)\n",
+                  what.c_str(), toString(r.status), r.timings.search_ms, r.timings.optimize_ms, r.iterations,
+                  r.length_m, r.duration_s, 100 * (1 + r.check.worstViolation()), r.check.worstName());
+      if (sc.reason && r.status != PlanStatus::kOk) {
+        std::printf("  known gap: %s (%s)\n", sc.reason, r.message.c_str());
+        continue;
+      }
+      checkPlan(c.map, q, r, config, what);
+    }
+  }
+}
+
+TEST(RuntimePlan, ReplanningFromAMidTrajectoryStateContinuesSmoothly) {
+  const auto& c = compiledScene("multilayer");
+  const Planner planner(c.map);
+  const Query q = queryOf(c.scene.queries.back());
+  const PlanResult first = planner.plan(q);
+  ASSERT_EQ(first.status, PlanStatus::kOk) << first.message;
+  for (double f : {0.3, 0.6}) {
+    const State mid = first.trajectory.sample(f * first.duration_s);
+    ASSERT_GT(std::abs(mid.v), 0.05);
+    Query re = q;
+    re.start.position = mid.position;
+    re.start.yaw_rad = mid.yaw;
+    re.start_v_mps = mid.v;
+    re.start_omega_radps = mid.omega;
+    const PlanResult r = planner.plan(re);
+    checkPlan(c.map, re, r, planner.config(), "replan at " + std::to_string(f));
+    const State s0 = r.trajectory.sample(0.0);
+    EXPECT_LT((s0.position - mid.position).norm(), 0.01);
+    EXPECT_NEAR(s0.v, mid.v, 1e-6);
+    EXPECT_NEAR(s0.omega, mid.omega, 1e-6);
+    // The remaining time is no worse than what the first plan had left, give or take.
+    EXPECT_LT(r.duration_s, 1.2 * (1 - f) * first.duration_s + 2.0);
+  }
+}
+
+TEST(RuntimePlan, BadQueriesGetAStatusAndAMessage) {
+  const auto& c = compiledScene("platform");
+  const Planner planner(c.map);
+  Query ok = queryOf(c.scene.queries.front());
+  auto expect = [&](Query q, PlanStatus want, const char* what) {
+    const PlanResult r = planner.plan(q);
+    EXPECT_EQ(r.status, want) << what << ": " << r.message;
+    EXPECT_FALSE(r.message.empty()) << what;
+  };
+  Query q = ok;
+  q.start.position = Vec3(500, 500, 0);
+  expect(q, PlanStatus::kStartOutsideMap, "start off every plane");
+  q = ok;
+  q.goal.position = Vec3(ok.goal.position.x(), ok.goal.position.y(), ok.goal.position.z() + 3.0);
+  expect(q, PlanStatus::kGoalOutsideMap, "goal in mid-air");
+  q = ok;
+  q.start.position = Vec3(15, 1, 0);  // on the divider wall's footprint
+  expect(q, PlanStatus::kStartOccupied, "start inside an obstacle");
+  q = ok;
+  q.goal.position = Vec3(15, 1, 0);
+  expect(q, PlanStatus::kGoalOccupied, "goal inside an obstacle");
+  q = ok;
+  q.start.position.x() = std::nan("");
+  expect(q, PlanStatus::kInvalidInput, "NaN start");
+  q = ok;
+  q.goal.yaw_rad = std::nan("");
+  expect(q, PlanStatus::kInvalidInput, "NaN goal yaw");
+  q = ok;
+  q.deadline = std::chrono::steady_clock::now();
+  expect(q, PlanStatus::kTimedOut, "deadline already passed");
+  q = ok;
+  q.deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(25);
+  expect(q, PlanStatus::kTimedOut, "deadline too short to finish");
+  // Unreachable: the same map without its graph.
+  Map cut = c.map;
+  cut.edges.clear();
+  cut.vertices.clear();
+  const Planner cut_planner(cut);
+  q = ok;
+  q.goal.position = Vec3(28, 5, 0);
+  const PlanResult r = cut_planner.plan(q);
+  EXPECT_EQ(r.status, PlanStatus::kNoValidPath) << r.message;
+  // A bad config is refused at construction.
+  PlannerConfig bad;
+  bad.robot.v_max_mps = -1;
+  EXPECT_THROW(Planner(c.map, bad), Error);
+}
+
+TEST(RuntimePlan, OneMapSharedByThreads) {
+  const auto& c = compiledScene("multilayer");
+  const Planner planner(c.map);
+  const Query q = queryOf(c.scene.queries.front());
+  const PlanResult ref = planner.plan(q);
+  ASSERT_EQ(ref.status, PlanStatus::kOk) << ref.message;
+  std::vector<double> durations(3, -1.0);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 3; ++i)
+    threads.emplace_back([&, i] {
+      const PlanResult r = planner.plan(q);
+      if (r.status == PlanStatus::kOk) durations[static_cast<std::size_t>(i)] = r.duration_s;
+    });
+  for (auto& t : threads) t.join();
+  for (double d : durations) EXPECT_DOUBLE_EQ(d, ref.duration_s);
+}
+
+}  // namespace
+}  // namespace planemap::runtime
