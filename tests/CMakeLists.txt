@@ -18,6 +18,7 @@ endfunction()
 planemap_add_test(test_map_io SOURCES test_map_io.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
 planemap_add_test(test_map_layout SOURCES test_map_layout.cpp LIBS planemap::common)
 planemap_add_test(test_geometry SOURCES test_geometry.cpp LIBS planemap::common)
+planemap_add_test(test_grid_search SOURCES test_grid_search.cpp LIBS planemap::common)
 planemap_add_test(test_scenes SOURCES test_scenes.cpp LIBS planemap_scenes)
 
 # Command-line behaviour and the installed package, as a user meets them.
@@ -47,6 +48,11 @@ if(TARGET planemap_compiler)
   add_executable(planemap-bench-compile bench/bench_compile.cpp)
   target_link_libraries(planemap-bench-compile PRIVATE planemap::compiler planemap_scenes)
   planemap_set_warnings(planemap-bench-compile)
+  if(TARGET planemap_runtime)
+    add_executable(planemap-bench-plan bench/bench_plan.cpp)
+    target_link_libraries(planemap-bench-plan PRIVATE planemap::runtime planemap::compiler planemap_scenes)
+    planemap_set_warnings(planemap-bench-plan)
+  endif()
 endif()
 
 if(TARGET planemap_runtime)
@@ -55,10 +61,18 @@ if(TARGET planemap_runtime)
   target_link_libraries(runtime_link_probe PRIVATE planemap::runtime)
   add_test(NAME runtime_links_no_compiler_libraries
            COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_runtime_links.sh" $<TARGET_FILE:runtime_link_probe>)
+  add_test(NAME runtime_library_links_no_compiler_libraries
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_runtime_links.sh" $<TARGET_FILE:planemap_runtime>)
+  add_test(NAME planemap_plan_links_no_compiler_libraries
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_runtime_links.sh" $<TARGET_FILE:planemap-plan>)
   if(TARGET planemap_compiler)
     planemap_add_test(test_runtime_search SOURCES test_runtime_search.cpp compiled_scene.cpp
                       LIBS planemap::runtime planemap::compiler planemap_scenes)
     planemap_add_test(test_runtime_plan SOURCES test_runtime_plan.cpp compiled_scene.cpp
                       LIBS planemap::runtime planemap::compiler planemap_scenes)
+    add_test(NAME cli_planemap_plan COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plan_cli.sh"
+             $<TARGET_FILE:planemap-plan> $<TARGET_FILE:planemapc> $<TARGET_FILE:planemap-scenes>
+             "${PROJECT_SOURCE_DIR}/docs")
+    set_tests_properties(cli_planemap_plan PROPERTIES TIMEOUT 600)
   endif()
 endif()

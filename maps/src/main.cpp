@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   std::string scene_name, scene_file, out_dir = ".";
   std::uint64_t seed = 1;
   double density = -1.0, noise = -1.0;
-  bool list = false, version = false, quiet = false;
+  bool list = false, version = false, quiet = false, queries = false;
   app.add_option("scene", scene_name, "built-in scene name (see --list)");
   app.add_option("--scene-file", scene_file, "a scene description YAML instead of a built-in scene");
   app.add_option("-o,--output-dir", out_dir, "folder for the outputs (must exist)")->capture_default_str();
@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   app.add_option("--density", density, "surface sampling density [points/m^2] (default: the scene's)");
   app.add_option("--noise-m", noise, "Gaussian noise sigma [m] (default: the scene's)");
   app.add_flag("--list", list, "list the built-in scenes and exit");
+  app.add_flag("--queries", queries, "print the scene's named queries (name start goal, as planemap-plan takes them) and exit");
   app.add_flag("-q,--quiet", quiet, "print nothing on success");
   app.add_flag("--version", version, "print the version and exit");
   try {
@@ -78,6 +79,16 @@ int main(int argc, char** argv) {
   ps::Scene scene;
   planemap::Status st = ps::parseScene(text, source, &scene);
   if (!st.ok()) return fail(st.message());
+  if (queries) {
+    auto pose = [](const Eigen::Vector4d& p) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g,%.9g", p[0], p[1], p[2], p[3]);
+      return std::string(buf);
+    };
+    for (const ps::QuerySpec& q : scene.queries)
+      std::printf("%s %s %s\n", q.name.c_str(), pose(q.start).c_str(), pose(q.goal).c_str());
+    return 0;
+  }
 
   ps::SampleConfig cfg;
   cfg.seed = seed;

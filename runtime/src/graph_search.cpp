@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <algorithm>
+#include <map>
 #include <queue>
 
 #include "planemap/common/grid_search.hpp"
@@ -17,12 +18,10 @@ int cellIndexOf(const Plane& p, const Vec3& world) {
   return static_cast<int>(p.grid.index(r, c));
 }
 
-/// Appends the grid path of `plane` from cell `from` to `to` to the result as world points.
-void appendLeg(const Map& map, int plane, int from, int to, double clearance, SearchResult* out) {
+/// Appends `cells` of `plane` to the result as world points.
+void appendCells(const Map& map, int plane, const std::vector<int>& cells, SearchResult* out) {
   const Plane& p = map.planes[static_cast<std::size_t>(plane)];
-  std::vector<int> parent;
-  gridDistances(p.grid, from, clearance, &parent);
-  for (int cell : gridPath(parent, from, to)) {
+  for (int cell : cells) {
     const Vec2 xy = p.grid.cellCenter(cell / p.grid.cols, cell % p.grid.cols);
     out->path.push_back(p.world_from_plane * Vec3(xy.x(), xy.y(), 0.0));
     out->path_plane.push_back(plane);
@@ -53,23 +52,33 @@ PlanStatus searchPath(const Map& map, const Location& start, const Location& goa
     arcs[static_cast<std::size_t>(e.vertex_a)].push_back({e.vertex_b, e.cost_m, e.plane});
     arcs[static_cast<std::size_t>(e.vertex_b)].push_back({e.vertex_a, e.cost_m, e.plane});
   }
-  auto connectEnd = [&](int node, int plane, int cell, bool incoming) {
+  // From the start (and to the goal) on their planes: A* to every vertex of the plane (and
+  // from the start to the goal if both are on one plane); each leg's cells are kept.
+  auto astar = [&](const Plane& p, int from, int to, std::vector<int>* cells) {
+    return gridShortestPath(p.grid, from, to, config.clearance_m, cells);
+  };
+  std::map<int, std::vector<int>> start_legs, goal_legs;  // vertex -> cells (start -> vertex, goal -> vertex)
+  auto connectEnd = [&](int node, int plane, int cell, bool incoming, std::map<int, std::vector<int>>* legs) {
     const Plane& p = map.planes[static_cast<std::size_t>(plane)];
-    const std::vector<double> dist = gridDistances(p.grid, cell, config.clearance_m);
     for (int v = 0; v < V; ++v) {
       const Connection& c = map.connections[static_cast<std::size_t>(map.vertices[static_cast<std::size_t>(v)].connection)];
       if (c.plane_a != plane && c.plane_b != plane) continue;
       const int vc = cellIndexOf(p, map.vertices[static_cast<std::size_t>(v)].position);
-      if (vc < 0 || !std::isfinite(dist[static_cast<std::size_t>(vc)])) continue;
-      if (incoming) arcs[static_cast<std::size_t>(v)].push_back({node, dist[static_cast<std::size_t>(vc)], plane});
-      else arcs[static_cast<std::size_t>(node)].push_back({v, dist[static_cast<std::size_t>(vc)], plane});
+      if (vc < 0) continue;
+      std::vector<int> cells;
+      const double d = astar(p, cell, vc, &cells);
+      if (!std::isfinite(d)) continue;
+      (*legs)[v] = std::move(cells);
+      if (incoming) arcs[static_cast<std::size_t>(v)].push_back({node, d, plane});
+      else arcs[static_cast<std::size_t>(node)].push_back({v, d, plane});
     }
-    return dist;
   };
-  const std::vector<double> from_start = connectEnd(S, start.plane, s_cell, false);
-  connectEnd(G, goal.plane, g_cell, true);
-  if (start.plane == goal.plane && std::isfinite(from_start[static_cast<std::size_t>(g_cell)])) {
-    arcs[static_cast<std::size_t>(S)].push_back({G, from_start[static_cast<std::size_t>(g_cell)], start.plane});
+  connectEnd(S, start.plane, s_cell, false, &start_legs);
+  connectEnd(G, goal.plane, g_cell, true, &goal_legs);
+  std::vector<int> direct;
+  if (start.plane == goal.plane) {
+    const double d = astar(sp, s_cell, g_cell, &direct);
+    if (std::isfinite(d)) arcs[static_cast<std::size_t>(S)].push_back({G, d, start.plane});
   }
   // Dijkstra over the plane graph.
   std::vector<double> dist(static_cast<std::size_t>(V + 2), inf);
@@ -110,7 +119,18 @@ PlanStatus searchPath(const Map& map, const Location& start, const Location& goa
     const Plane& p = map.planes[static_cast<std::size_t>(plane)];
     const int from = a == S ? s_cell : cellIndexOf(p, map.vertices[static_cast<std::size_t>(a)].position);
     const int to = b == G ? g_cell : cellIndexOf(p, map.vertices[static_cast<std::size_t>(b)].position);
-    appendLeg(map, plane, from, to, config.clearance_m, &out);
+    std::vector<int> cells;
+    if (a == S && b == G) {
+      cells = direct;
+    } else if (a == S) {
+      cells = start_legs[b];
+    } else if (b == G) {
+      cells = goal_legs[a];
+      std::reverse(cells.begin(), cells.end());
+    } else {  // vertex to vertex on one plane
+      astar(p, from, to, &cells);
+    }
+    appendCells(map, plane, cells, &out);
   }
   *result = std::move(out);
   return PlanStatus::kOk;

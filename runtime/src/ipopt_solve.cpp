@@ -130,9 +130,13 @@ IpoptOutcome solveWithIpopt(const MsProblem& problem, const std::vector<double>&
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   app->Options()->SetNumericValue("tol", config.tolerance);
   app->Options()->SetNumericValue("constr_viol_tol", config.constraint_tolerance);
-  app->Options()->SetNumericValue("acceptable_tol", 1e-3);
+  // Stop early once a few iterates in a row are feasible (0.1 mm on the shooting equalities,
+  // normalised constraints to 1e-4) and barely change the objective: the dual infeasibility
+  // of this nonconvex problem creeps down slowly while the trajectory no longer changes.
+  app->Options()->SetNumericValue("acceptable_tol", 1e10);
   app->Options()->SetNumericValue("acceptable_constr_viol_tol", 1e-4);
-  app->Options()->SetIntegerValue("acceptable_iter", 5);
+  app->Options()->SetNumericValue("acceptable_obj_change_tol", config.stall_objective_change);
+  app->Options()->SetIntegerValue("acceptable_iter", config.stall_iterations);
   app->Options()->SetIntegerValue("max_iter", config.max_iterations);
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.message = "Ipopt did not initialise";

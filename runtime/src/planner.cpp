@@ -73,6 +73,7 @@ Status validatePlannerConfig(const PlannerConfig& c) {
   if (!(o.nominal_speed_fraction > 0 && o.nominal_speed_fraction <= 1))
     return bad("optimizer.nominal_speed_fraction must be in (0, 1]");
   if (o.max_iterations < 1) return bad("optimizer.max_iterations must be >= 1");
+  if (!(o.stall_objective_change >= 0) || o.stall_iterations < 1) return bad("optimizer stall settings must be >= 0 and >= 1");
   if (!(o.tolerance > 0 && o.constraint_tolerance > 0)) return bad("optimizer tolerances must be > 0");
   if (o.lbfgs_history < 1) return bad("optimizer.lbfgs_history must be >= 1");
   if (!(c.locate.above_tolerance_m >= 0 && c.locate.below_tolerance_m >= 0)) return bad("locate tolerances must be >= 0");

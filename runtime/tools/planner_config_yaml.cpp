@@ -58,6 +58,8 @@ const std::vector<Binding>& bindings() {
     PM_REAL("optimizer.max_segment_duration_s", optimizer.max_segment_duration_s, 0.1, 1000.0, "longest segment [s]");
     PM_REAL("optimizer.nominal_speed_fraction", optimizer.nominal_speed_fraction, 0.01, 1.0, "the initial guess drives at this fraction of the limit");
     PM_INT("optimizer.max_iterations", optimizer.max_iterations, 1, 100000, "Ipopt iteration limit");
+    PM_REAL("optimizer.stall_objective_change", optimizer.stall_objective_change, 0.0, 1.0, "stop once the objective changes by less than this fraction ...");
+    PM_INT("optimizer.stall_iterations", optimizer.stall_iterations, 1, 1000, "... for this many feasible iterates in a row");
     PM_REAL("optimizer.tolerance", optimizer.tolerance, 1e-12, 1.0, "Ipopt tol");
     PM_REAL("optimizer.constraint_tolerance", optimizer.constraint_tolerance, 1e-12, 1.0, "Ipopt constr_viol_tol (shooting residuals in m)");
     PM_INT("optimizer.lbfgs_history", optimizer.lbfgs_history, 1, 100, "limited-memory Hessian history");

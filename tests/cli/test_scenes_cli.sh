@@ -15,6 +15,7 @@ mkdir "$dir/again"
 check "same seed, same bytes" 'cmp -s "$dir/planes.pcd" "$dir/again/planes.pcd" && cmp -s "$dir/planes.ply" "$dir/again/planes.ply" && cmp -s "$dir/planes.truth.json" "$dir/again/planes.truth.json"'
 check "--list names the scenes" '"$bin" --list | grep -q multilayer'
 check "--help documents options" '"$bin" --help | grep -q -- "--density"'
+check "--queries prints name start goal per query" '"$bin" multilayer --queries | grep -q "^low_to_high [-0-9.e]*,[-0-9.e]*,[-0-9.e]*,[-0-9.e]* [-0-9.e]*,[-0-9.e]*,[-0-9.e]*,[-0-9.e]*$"'
 check "--version prints the version" '"$bin" --version | grep -q "^planemap-scenes [0-9]"'
 
 expect_error() {  # name, expected text, args...

@@ -3,6 +3,9 @@
 
 #include "planemap/common/geometry.hpp"
 #include "planemap/common/map_io.hpp"
+#ifdef HAVE_RUNTIME
+#include "planemap/runtime/planner.hpp"
+#endif
 #include "planemap/version.hpp"
 
 int main(int argc, char** argv) {
@@ -27,6 +30,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "read back failed: %s\n", s.toString().c_str());
     return 1;
   }
+#ifdef HAVE_RUNTIME
+  // The installed runtime links and answers: a start far off the map has no plane under it.
+  const planemap::runtime::Planner planner(back);
+  planemap::runtime::Query q;
+  q.start.position = planemap::Vec3(50, 50, 0);
+  const planemap::runtime::PlanResult r = planner.plan(q);
+  if (r.status != planemap::runtime::PlanStatus::kStartOutsideMap) {
+    std::fprintf(stderr, "planner answered %s\n", planemap::runtime::toString(r.status));
+    return 1;
+  }
+#endif
   std::printf("consumer of planemap %s: ok\n", PLANEMAP_VERSION_STRING);
   return 0;
 }

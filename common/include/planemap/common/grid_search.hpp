@@ -12,6 +12,10 @@ namespace planemap {
 /// receives each cell's predecessor (-1 at the source and where unreachable).
 std::vector<double> gridDistances(const PlaneGrid& grid, int from, double clearance_m, std::vector<int>* parent = nullptr);
 
+/// A* (octile-distance heuristic) from `from` to `to`: the path length [m] (+inf if unreachable)
+/// and, optionally, its cells from `from` to `to`. Reuses a per-thread workspace, so repeated
+/// searches on large grids cost only the cells they visit.
+double gridShortestPath(const PlaneGrid& grid, int from, int to, double clearance_m, std::vector<int>* cells);
 /// The cells from the source of `parent` to `to`, source first; empty if unreachable.
 std::vector<int> gridPath(const std::vector<int>& parent, int from, int to);
 

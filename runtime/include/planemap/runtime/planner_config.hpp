@@ -36,7 +36,9 @@ struct OptimizerConfig {
   double min_segment_duration_s = 0.2;  ///< [s]
   double max_segment_duration_s = 4.0;  ///< [s]; with max_segment_length_m it bounds the node spacing
   double nominal_speed_fraction = 0.5;  ///< the initial guess drives at this fraction of the limit
-  int max_iterations = 300;
+  int max_iterations = 500;
+  double stall_objective_change = 1e-3;  ///< stop once the objective changes by less than this fraction ...
+  int stall_iterations = 3;              ///< ... for this many feasible iterates in a row
   double tolerance = 1e-5;              ///< Ipopt's tol
   double constraint_tolerance = 1e-5;   ///< Ipopt's constr_viol_tol [m, normalised constraints]
   bool exact_hessian = true;            ///< Newton steps with the Hessian (central differences of the analytic

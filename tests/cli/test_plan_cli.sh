@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# planemap-plan as a user meets it: plan, --json, CSV/JSON trajectories at --rate; bad maps,
+# bad poses and bad configs give one line and a non-zero exit, failed plans write nothing.
+set -u
+plan="$1"; planemapc="$2"; scenes="$3"; docs="$4"
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+fails=0
+check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fails=$((fails + 1)); fi; }
+
+"$scenes" platform -o "$dir" -q
+"$planemapc" build "$dir/platform.pcd" -o "$dir/p.pmap" -q
+Q=(--start 27,10,0,3.14159 --goal 14,4,1.6,1.5708)   # the scene's onto_platform query
+
+"$plan" "$dir/p.pmap" "${Q[@]}" -o "$dir/t.csv" > "$dir/plan.log"; rc=$?
+check "plans onto the platform" '[ $rc -eq 0 ] && grep -q "^status: ok" "$dir/plan.log"'
+check "prints timings, iterations, length and duration" 'grep -q "search .* ms" "$dir/plan.log" && grep -q "iterations" "$dir/plan.log" && grep -q "^trajectory: .* m in .* s" "$dir/plan.log"'
+check "CSV header" 'head -1 "$dir/t.csv" | grep -q "^t,plane,x,y,z,yaw,pitch,roll,v,omega"'
+dur=$(awk -F, 'END {print $1}' "$dir/t.csv")
+rows=$(($(wc -l < "$dir/t.csv") - 1))
+check "CSV at 20 Hz by default ($rows rows over $dur s)" 'awk -v r=$rows -v d=$dur "BEGIN {exit !(r >= d*20 && r <= d*20 + 2)}"'
+check "the CSV ends at the goal" 'awk -F, "END {exit !((\$3-14)^2 + (\$4-4)^2 < 0.0004)}" "$dir/t.csv"'
+"$plan" "$dir/p.pmap" "${Q[@]}" -o "$dir/t50.csv" --rate 50 > /dev/null
+rows50=$(($(wc -l < "$dir/t50.csv") - 1))
+check "--rate 50 gives 2.5 times the rows" '[ $rows50 -ge $((rows * 5 / 2 - 3)) ] && [ $rows50 -le $((rows * 5 / 2 + 3)) ]'
+"$plan" "$dir/p.pmap" "${Q[@]}" --json -o "$dir/t.json" > "$dir/plan.json"
+check "--json is one object with the documented keys" '[ $(wc -l < "$dir/plan.json") -eq 1 ] && for k in status message search_ms optimize_ms iterations length_m duration_s planes; do grep -q "\"$k\"" "$dir/plan.json" || exit 1; done'
+check "--json status ok" 'grep -q "\"status\":\"ok\"" "$dir/plan.json"'
+check "trajectory JSON has samples" 'grep -q "\"samples\"" "$dir/t.json" && grep -q "\"omega\"" "$dir/t.json"'
+check "--help" '"$plan" --help | grep -qi usage'
+check "--version" '"$plan" --version | grep -q "^planemap-plan [0-9]"'
+check "docs/parameters-runtime.md has the table --markdown prints" '"$plan" --markdown > "$dir/table.md" && grep -qxFf "$dir/table.md" "$docs/parameters-runtime.md" && [ $(grep -cxFf "$dir/table.md" "$docs/parameters-runtime.md") -eq $(wc -l < "$dir/table.md") ]'
+check "--print-config is YAML of every section" '"$plan" --print-config | grep -q "^optimizer:" && "$plan" --print-config | grep -q "^robot:"'
+
+expect_error() {  # name, expected exit, expected text, args...
+  local name="$1" want="$2" text="$3"; shift 3
+  rm -f "$dir/out.csv"
+  err=$("$plan" "$@" -o "$dir/out.csv" 2>&1 >/dev/null); rc=$?
+  [ "$want" = 2 ] && err=$("$plan" "$@" -o "$dir/out.csv" 2>/dev/null | head -1)
+  check "$name: exit $want" '[ $rc -eq $want ]'
+  check "$name: names the cause ($text)" 'printf "%s" "$err" | grep -q -- "$text"'
+  [ "$want" = 1 ] && check "$name: one line" '[ $(printf "%s\n" "$err" | wc -l) -eq 1 ]'
+  check "$name: no trajectory file" '[ ! -e "$dir/out.csv" ] && [ ! -e "$dir/out.csv.tmp" ]'
+}
+expect_error "missing map" 1 "no such file" "$dir/nope.pmap" "${Q[@]}"
+head -c 3000 "$dir/p.pmap" > "$dir/cut.pmap"
+expect_error "truncated map" 1 "cut.pmap" "$dir/cut.pmap" "${Q[@]}"
+expect_error "pose with three numbers" 1 "x,y,z,yaw" "$dir/p.pmap" --start 1,2,3 --goal 14,4,1.6,0
+expect_error "pose with a word" 1 "is not a number" "$dir/p.pmap" --start 1,2,zero,0 --goal 14,4,1.6,0
+expect_error "bad --set" 1 "robot.v_max_mps" "$dir/p.pmap" "${Q[@]}" --set robot.v_max_mps=-3
+expect_error "unknown --set key" 1 "unknown config key" "$dir/p.pmap" "${Q[@]}" --set robot.wings=2
+expect_error "start off every plane" 2 "start_outside_map" "$dir/p.pmap" --start 500,500,0,0 --goal 14,4,1.6,0
+expect_error "NaN start" 2 "invalid_input" "$dir/p.pmap" --start nan,10,0,0 --goal 14,4,1.6,0
+expect_error "start in the divider wall" 2 "start_occupied" "$dir/p.pmap" --start 15,1,0,0 --goal 14,4,1.6,0
+expect_error "deadline too short" 2 "timed_out" "$dir/p.pmap" "${Q[@]}" --deadline-ms 5
+
+[ $fails -eq 0 ] && echo "all planemap-plan CLI checks passed" || { echo "$fails planemap-plan CLI checks failed"; exit 1; }
