@@ -21,7 +21,7 @@ constexpr int kT = 12;
 /// q = T^-m g·S(T)d and its gradient over the 6 data (scattered into `idx`) and T.
 double scaled(const Vec6& g, int m, const Vec6& Sd, const Vec6& Sp, const Vec6& diag, double T, const int* idx,
               Vec13* grad) {
-  const double Tm = std::pow(T, -m);
+  const double Tm = m == 0 ? 1.0 : (m == 1 ? 1.0 / T : 1.0 / (T * T));
   const double base = g.dot(Sd);
   grad->setZero();
   for (int j = 0; j < 6; ++j) (*grad)[idx[j]] = Tm * g[j] * diag[j];
@@ -115,6 +115,9 @@ MsProblem::MsProblem(const Map& map, MsProblemSpec spec, const RobotLimits& limi
   }
   // Rows.
   const int N = config_.simpson_intervals;
+  for (int i = 0; i <= N; ++i)
+    for (int m = 0; m < 3; ++m)
+      node_rows_.push_back(QuinticHermite::derivativeRow(QuinticHermite::get().H, static_cast<double>(i) / N, m));
   for (int seg = 0; seg < M; ++seg) {
     const Segment& s = segments_[static_cast<std::size_t>(seg)];
     const int all = static_cast<int>(s.local.size()), with_start = 13 + s.start.nvar;
@@ -126,6 +129,7 @@ MsProblem::MsProblem(const Map& map, MsProblemSpec spec, const RobotLimits& limi
     // Node 0 repeats the previous segment's last node, except where a plane's part begins:
     // there the new plane's limits apply too (the switch point obeys both planes).
     for (int i = s.esdf_at_start ? 0 : 1; i <= N; ++i) {
+      if (i % config_.dynamics_node_stride != 0 && i != N) continue;
       for (int c = 0; c < 4; ++c) rows_.push_back({RowKind::kCoupling, seg, i, c, 0, 13});
       rows_.push_back({RowKind::kAccel, seg, i, 0, 0, 13});
       if (s.stair) rows_.push_back({RowKind::kStair, seg, i, 0, 0, 13});
@@ -207,7 +211,6 @@ Vec3 MsProblem::crossingWorld(const double* x, int sw) const {
 }
 
 void MsProblem::evalSegment(const double* x, int k, std::vector<NodeEval>* nodes) const {
-  const QuinticHermite& q = QuinticHermite::get();
   const int N = config_.simpson_intervals;
   const double T = x[durationVar(k)];
   Vec6 dth, ds;
@@ -223,12 +226,11 @@ void MsProblem::evalSegment(const double* x, int k, std::vector<NodeEval>* nodes
   std::vector<Vec2> qv(static_cast<std::size_t>(N + 1));
   std::vector<Eigen::Matrix<double, 2, 13>> dq(static_cast<std::size_t>(N + 1));
   for (int i = 0; i <= N; ++i) {
-    const double tau = static_cast<double>(i) / N;
     NodeEval& n = (*nodes)[static_cast<std::size_t>(i)];
     n.arc_delta = ds[3] - ds[0];
-    const Vec6 g0 = QuinticHermite::derivativeRow(q.H, tau, 0);
-    const Vec6 g1 = QuinticHermite::derivativeRow(q.H, tau, 1);
-    const Vec6 g2 = QuinticHermite::derivativeRow(q.H, tau, 2);
+    const Vec6& g0 = node_rows_[static_cast<std::size_t>(3 * i)];
+    const Vec6& g1 = node_rows_[static_cast<std::size_t>(3 * i + 1)];
+    const Vec6& g2 = node_rows_[static_cast<std::size_t>(3 * i + 2)];
     n.theta = scaled(g0, 0, Sth, Pth, diag, T, kTheta, &n.d_theta);
     n.omega = scaled(g1, 1, Sth, Pth, diag, T, kTheta, &n.d_omega);
     n.v = scaled(g1, 1, Ss, Ps, diag, T, kArc, &n.d_v);

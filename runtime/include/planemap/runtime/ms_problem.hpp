@@ -135,6 +135,8 @@ class MsProblem {
   std::vector<Row> rows_;
   std::vector<int> jac_rows_, jac_cols_;
   std::vector<int> hess_rows_, hess_cols_;
+  /// Per Simpson node i, rows 3i + m with row · (τ-data) = d^m p/dτ^m at τ = i/N.
+  std::vector<Eigen::Matrix<double, 6, 1>, Eigen::aligned_allocator<Eigen::Matrix<double, 6, 1>>> node_rows_;
 };
 
 }  // namespace planemap::runtime

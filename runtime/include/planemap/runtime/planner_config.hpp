@@ -24,6 +24,7 @@ struct RobotLimits {
 /// How the MS trajectory is laid out and solved.
 struct OptimizerConfig {
   double segment_length_m = 1.5;    ///< about this much path per polynomial segment [m]
+  int dynamics_node_stride = 1;     ///< speed, coupling, acceleration and stair rows at every this-th node
   double max_segment_length_m = 2.0;  ///< no segment may grow longer than this [m]
   int min_segments_per_plane = 2;   ///< each plane's part has at least this many segments
   int simpson_intervals = 16;       ///< Simpson intervals per segment (even); constraints are imposed at its nodes
