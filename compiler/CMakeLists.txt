@@ -27,12 +27,17 @@ planemap_add_library(compiler SHARED SOURCES
   src/plane_graph.cpp
   src/pipeline.cpp
   src/config_yaml.cpp
-  src/render.cpp)
+  src/render.cpp
+  src/render_overview.cpp
+  src/render_speed.cpp
+  src/ply_export.cpp
+  src/trajectory_file.cpp)
 target_include_directories(planemap_compiler SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${PLANEMAP_OPENCV_INCLUDE_DIR})
 target_compile_definitions(planemap_compiler PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(planemap_compiler
   PUBLIC planemap::common
-  PRIVATE ${PCL_LIBRARIES} CGAL::CGAL ${PLANEMAP_OPENCV_IMGCODECS} ${PLANEMAP_OPENCV_IMGPROC} ${PLANEMAP_OPENCV_CORE} yaml-cpp)
+  PRIVATE ${PCL_LIBRARIES} CGAL::CGAL ${PLANEMAP_OPENCV_IMGCODECS} ${PLANEMAP_OPENCV_IMGPROC} ${PLANEMAP_OPENCV_CORE} yaml-cpp
+          nlohmann_json::nlohmann_json)
 
 add_executable(planemapc src/planemapc_main.cpp)
 target_link_libraries(planemapc PRIVATE planemap_compiler nlohmann_json::nlohmann_json)

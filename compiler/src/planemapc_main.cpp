@@ -169,9 +169,11 @@ int main(int argc, char** argv) {
   validate->add_option("map", map_path, "map file")->required();
   validate->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
 
-  std::string render_dir;
-  CLI::App* render = app.add_subcommand("render", "PNG pictures of every plane's state grid and ESDF");
+  std::string render_dir, trajectory_path;
+  CLI::App* render = app.add_subcommand(
+      "render", "pictures (per-plane states and ESDF, 3D overview, speed plot) and PLY exports of a map");
   render->add_option("map", map_path, "map file")->required();
+  render->add_option("--trajectory", trajectory_path, "a trajectory from planemap-plan -o (.csv or .json)");
   render->add_option("-o,--output-dir", render_dir, "folder for the pictures (must exist)")->required();
   render->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
 
@@ -207,8 +209,13 @@ int main(int argc, char** argv) {
     planemap::Map map;
     Status s = planemap::readMap(map_path, &map);
     if (!s.ok()) return fail(s.message());
+    pc::TrajectoryFile trajectory;
+    if (!trajectory_path.empty()) {
+      s = pc::readTrajectoryFile(trajectory_path, map, &trajectory);
+      if (!s.ok()) return fail(s.message());
+    }
     std::vector<std::string> written;
-    s = pc::renderPlaneImages(map, render_dir, pc::RenderConfig{}, &written);
+    s = pc::renderAll(map, trajectory_path.empty() ? nullptr : &trajectory, render_dir, pc::RenderConfig{}, &written);
     if (!s.ok()) return fail(s.message());
     for (const std::string& w : written) std::printf("%s\n", w.c_str());
     return 0;

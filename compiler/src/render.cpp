@@ -65,6 +65,47 @@ void stateColour(CellState s, unsigned char bgr[3]) {
   std::copy(k[i], k[i] + 3, bgr);
 }
 
+namespace {
+/// OpenCV's colour map `map` as 256 BGR entries.
+const cv::Mat& colourTable(int map) {
+  static const cv::Mat viridis = [] {
+    cv::Mat ramp(1, 256, CV_8U), out;
+    for (int i = 0; i < 256; ++i) ramp.at<unsigned char>(0, i) = static_cast<unsigned char>(i);
+    cv::applyColorMap(ramp, out, cv::COLORMAP_VIRIDIS);
+    return out;
+  }();
+  static const cv::Mat turbo = [] {
+    cv::Mat ramp(1, 256, CV_8U), out;
+    for (int i = 0; i < 256; ++i) ramp.at<unsigned char>(0, i) = static_cast<unsigned char>(i);
+    cv::applyColorMap(ramp, out, cv::COLORMAP_TURBO);
+    return out;
+  }();
+  return map == cv::COLORMAP_TURBO ? turbo : viridis;
+}
+}  // namespace
+
+void esdfColour(double d, double d_max, unsigned char bgr[3]) {
+  if (!(d > 0.0)) {
+    bgr[0] = bgr[1] = bgr[2] = 40;
+    return;
+  }
+  const int i = static_cast<int>(std::lround(255.0 * std::min(1.0, d / d_max)));
+  const cv::Vec3b c = colourTable(cv::COLORMAP_VIRIDIS).at<cv::Vec3b>(0, i);
+  std::copy(&c[0], &c[0] + 3, bgr);
+}
+
+void speedColour(double v, double v_max, unsigned char bgr[3]) {
+  const double f = v_max > 0 ? std::clamp(v / v_max, 0.0, 1.0) : 0.0;
+  const cv::Vec3b c = colourTable(cv::COLORMAP_TURBO).at<cv::Vec3b>(0, static_cast<int>(std::lround(255.0 * f)));
+  std::copy(&c[0], &c[0] + 3, bgr);
+}
+
+void kindColour(PlaneKind kind, unsigned char bgr[3]) {
+  static const unsigned char k[3][3] = {{200, 170, 120}, {90, 190, 250}, {200, 120, 230}};  // floor, ramp, stair
+  const int i = std::clamp(static_cast<int>(kind), 0, 2);
+  std::copy(k[i], k[i] + 3, bgr);
+}
+
 Status renderPlaneImages(const Map& map, const std::string& dir, const RenderConfig& config,
                          std::vector<std::string>* written) {
   std::error_code ec;
@@ -95,14 +136,10 @@ Status renderPlaneImages(const Map& map, const std::string& dir, const RenderCon
     scaleBar(states, g, L);
     // ESDF: obstacles (d <= 0) dark, free space coloured by distance.
     cv::Mat esdf = canvas(L);
-    cv::Mat ramp(1, 256, CV_8U);
-    for (int i = 0; i < 256; ++i) ramp.at<unsigned char>(0, i) = static_cast<unsigned char>(i);
-    cv::Mat colours;
-    cv::applyColorMap(ramp, colours, cv::COLORMAP_VIRIDIS);
     auto colourOf = [&](double d) {
-      if (d <= 0.0) return cv::Vec3b(40, 40, 40);
-      const int i = static_cast<int>(std::lround(255.0 * std::min(1.0, d / config.esdf_max_m)));
-      return colours.at<cv::Vec3b>(0, i);
+      unsigned char bgr[3];
+      esdfColour(d, config.esdf_max_m, bgr);
+      return cv::Vec3b(bgr[0], bgr[1], bgr[2]);
     };
     for (int r = 0; r < g.rows; ++r) {
       for (int c = 0; c < g.cols; ++c) fillCell(esdf, g, L, r, c, colourOf(g.esdf_m[g.index(r, c)]));

@@ -11,6 +11,7 @@
 
 #include "planemap/common/map_io.hpp"
 #include "planemap/runtime/planner.hpp"
+#include "planemap/runtime/speed_limit.hpp"
 #include "planemap/version.hpp"
 #include "planner_config_yaml.hpp"
 
@@ -47,27 +48,41 @@ bool parsePose(const std::string& text, const std::string& what, rt::Pose* pose,
   return true;
 }
 
-/// Samples at `rate_hz` as CSV or JSON, written to a temporary file and renamed.
-Status writeTrajectory(const rt::Trajectory& traj, const std::string& path, double rate_hz) {
+/// Samples at `rate_hz` as CSV or JSON, written to a temporary file and renamed. Besides the
+/// state, each sample carries the limits in force there: the slope speed limit for its
+/// direction of motion and the turn-rate limit the v-omega coupling leaves at its speed.
+Status writeTrajectory(const rt::PlanResult& plan, const planemap::Map& map, const rt::RobotLimits& limits,
+                       const std::string& path, double rate_hz) {
+  const rt::Trajectory& traj = plan.trajectory;
   const bool json = path.size() >= 5 && path.substr(path.size() - 5) == ".json";
   const int n = std::max(1, static_cast<int>(std::ceil(traj.duration() * rate_hz)));
   std::ostringstream out;
   nlohmann::json samples = nlohmann::json::array();
-  if (!json) out << "t,plane,x,y,z,yaw,pitch,roll,v,omega,accel\n";
+  if (!json) out << "t,plane,x,y,z,yaw,pitch,roll,v,omega,accel,v_limit,omega_limit\n";
   out.precision(9);
   for (int i = 0; i <= n; ++i) {
     const rt::State s = traj.sample(std::min(traj.duration(), i / rate_hz));
+    const planemap::Plane& pl = map.planes[static_cast<std::size_t>(s.plane)];
+    const double v_limit = rt::speedLimit(limits, pl.inclination_rad, s.v >= 0 ? s.heading_in_plane : s.heading_in_plane + M_PI);
+    const double omega_limit = limits.omega_max_radps * std::max(0.0, 1.0 - std::abs(s.v) / v_limit);
     if (json) {
       samples.push_back({{"t", s.t}, {"plane", s.plane}, {"x", s.position.x()}, {"y", s.position.y()},
                          {"z", s.position.z()}, {"yaw", s.yaw}, {"pitch", s.pitch}, {"roll", s.roll}, {"v", s.v},
-                         {"omega", s.omega}, {"accel", s.accel}});
+                         {"omega", s.omega}, {"accel", s.accel}, {"v_limit", v_limit}, {"omega_limit", omega_limit}});
     } else {
       out << s.t << ',' << s.plane << ',' << s.position.x() << ',' << s.position.y() << ',' << s.position.z() << ','
-          << s.yaw << ',' << s.pitch << ',' << s.roll << ',' << s.v << ',' << s.omega << ',' << s.accel << '\n';
+          << s.yaw << ',' << s.pitch << ',' << s.roll << ',' << s.v << ',' << s.omega << ',' << s.accel << ','
+          << v_limit << ',' << omega_limit << '\n';
     }
     if (s.t >= traj.duration()) break;
   }
-  if (json) out << nlohmann::json{{"rate_hz", rate_hz}, {"duration_s", traj.duration()}, {"samples", samples}}.dump(1) << '\n';
+  if (json) {
+    nlohmann::json search = nlohmann::json::array();
+    for (const planemap::Vec3& p : plan.search.path) search.push_back({p.x(), p.y(), p.z()});
+    out << nlohmann::json{{"rate_hz", rate_hz}, {"duration_s", traj.duration()}, {"planes", plan.planes},
+                          {"search_path", search}, {"samples", samples}}.dump(1)
+        << '\n';
+  }
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
@@ -185,7 +200,7 @@ int main(int argc, char** argv) {
   }
   if (!ok) return 2;
   if (!output.empty()) {
-    const Status w = writeTrajectory(r.trajectory, output, rate_hz);
+    const Status w = writeTrajectory(r, map, config.robot, output, rate_hz);
     if (!w.ok()) return fail(w.message());
     if (!json) std::printf("wrote %s\n", output.c_str());
   }

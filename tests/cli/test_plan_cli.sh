@@ -27,6 +27,13 @@ check "--rate 50 gives 2.5 times the rows" '[ $rows50 -ge $((rows * 5 / 2 - 3)) 
 check "--json is one object with the documented keys" '[ $(wc -l < "$dir/plan.json") -eq 1 ] && for k in status message search_ms optimize_ms iterations length_m duration_s planes; do grep -q "\"$k\"" "$dir/plan.json" || exit 1; done'
 check "--json status ok" 'grep -q "\"status\":\"ok\"" "$dir/plan.json"'
 check "trajectory JSON has samples" 'grep -q "\"samples\"" "$dir/t.json" && grep -q "\"omega\"" "$dir/t.json"'
+mkdir "$dir/pics"
+check "render --trajectory writes the overview, the speed plot and the PLY exports" '"$planemapc" render "$dir/p.pmap" --trajectory "$dir/t.csv" -o "$dir/pics" > /dev/null && for f in overview.png speed.png planes.ply esdf.ply graph.ply trajectory.ply plane_00_states.png; do [ -s "$dir/pics/$f" ] || exit 1; done'
+check "render reads the JSON trajectory too" '"$planemapc" render "$dir/p.pmap" --trajectory "$dir/t.json" -o "$dir/pics" > /dev/null'
+mkdir "$dir/pics2"
+printf 't,plane,x,y,z,yaw,v,omega\n0,0,1,1,0,0,0,0\n0.1,42,1,1,0,0,0,0\n' > "$dir/bad.csv"
+err=$("$planemapc" render "$dir/p.pmap" --trajectory "$dir/bad.csv" -o "$dir/pics2" 2>&1 >/dev/null); rc=$?
+check "a trajectory on a plane the map lacks: exit 1, one line naming it, no pictures" '[ $rc -ne 0 ] && [ $(printf "%s\n" "$err" | wc -l) -eq 1 ] && printf "%s" "$err" | grep -q "plane 42" && [ -z "$(ls "$dir/pics2")" ]'
 check "--help" '"$plan" --help | grep -qi usage'
 check "--version" '"$plan" --version | grep -q "^planemap-plan [0-9]"'
 check "docs/parameters-runtime.md has the table --markdown prints" '"$plan" --markdown > "$dir/table.md" && grep -qxFf "$dir/table.md" "$docs/parameters-runtime.md" && [ $(grep -cxFf "$dir/table.md" "$docs/parameters-runtime.md") -eq $(wc -l < "$dir/table.md") ]'

@@ -1,0 +1,170 @@
+#include "planemap/compiler/ply_export.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "planemap/compiler/render.hpp"
+
+namespace planemap::compiler {
+namespace {
+
+/// Collects the bytes of a binary little-endian PLY and writes header + body atomically.
+class PlyWriter {
+ public:
+  void element(const std::string& name, std::size_t count, const std::string& properties) {
+    header_ << "element " << name << " " << count << "\n" << properties;
+  }
+  template <typename T>
+  void put(T v) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    body_.append(b, sizeof(T));
+  }
+  void putColoured(const Vec3& p, const unsigned char bgr[3]) {
+    put(static_cast<float>(p.x()));
+    put(static_cast<float>(p.y()));
+    put(static_cast<float>(p.z()));
+    put(bgr[2]);
+    put(bgr[1]);
+    put(bgr[0]);
+  }
+  Status write(const std::string& path, const std::string& comment) const {
+    const std::string tmp = path + ".tmp";
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) return Status(StatusCode::kIoError, "cannot write '" + path + "'");
+      out << "ply\nformat binary_little_endian 1.0\ncomment " << comment << "\n" << header_.str() << "end_header\n";
+      out.write(body_.data(), static_cast<std::streamsize>(body_.size()));
+      if (!out.good()) return Status(StatusCode::kIoError, "cannot write '" + path + "'");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+      std::filesystem::remove(tmp, ec);
+      return Status(StatusCode::kIoError, "cannot write '" + path + "'");
+    }
+    return Status::Ok();
+  }
+
+ private:
+  std::ostringstream header_;
+  std::string body_;
+};
+
+const char* kXyzRgb =
+    "property float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n";
+
+bool drivable(CellState s) { return s == CellState::kSafe || s == CellState::kInterline; }
+
+}  // namespace
+
+Status writePlanesPly(const Map& map, const std::string& path) {
+  struct Face {
+    int a, b, c, plane;
+  };
+  std::vector<Vec3> vertices;
+  std::vector<int> vertex_plane;
+  std::vector<Face> faces;
+  for (std::size_t pi = 0; pi < map.planes.size(); ++pi) {
+    const Plane& p = map.planes[pi];
+    const PlaneGrid& g = p.grid;
+    std::vector<int> corner(static_cast<std::size_t>((g.rows + 1) * (g.cols + 1)), -1);
+    auto cornerIndex = [&](int r, int c) {
+      int& id = corner[static_cast<std::size_t>(r * (g.cols + 1) + c)];
+      if (id < 0) {
+        const Vec2 xy = g.origin_m + g.resolution_m * Vec2(c, r);
+        id = static_cast<int>(vertices.size());
+        vertices.push_back(p.world_from_plane * Vec3(xy.x(), xy.y(), 0.0));
+        vertex_plane.push_back(static_cast<int>(pi));
+      }
+      return id;
+    };
+    for (int r = 0; r < g.rows; ++r)
+      for (int c = 0; c < g.cols; ++c) {
+        if (!drivable(g.state(r, c))) continue;
+        const int a = cornerIndex(r, c), b = cornerIndex(r, c + 1), d = cornerIndex(r + 1, c + 1), e = cornerIndex(r + 1, c);
+        faces.push_back({a, b, d, static_cast<int>(pi)});
+        faces.push_back({a, d, e, static_cast<int>(pi)});
+      }
+  }
+  PlyWriter w;
+  w.element("vertex", vertices.size(), kXyzRgb);
+  w.element("face", faces.size(), "property list uchar int vertex_indices\nproperty int plane\n");
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    unsigned char bgr[3];
+    kindColour(map.planes[static_cast<std::size_t>(vertex_plane[i])].kind, bgr);
+    w.putColoured(vertices[i], bgr);
+  }
+  for (const Face& f : faces) {
+    w.put(static_cast<unsigned char>(3));
+    w.put(f.a);
+    w.put(f.b);
+    w.put(f.c);
+    w.put(f.plane);
+  }
+  return w.write(path, "planemap planes: Safe and Interline cells, coloured by kind (floor, ramp, stair)");
+}
+
+Status writeEsdfPly(const Map& map, const std::string& path, double esdf_max_m) {
+  std::size_t n = 0;
+  for (const Plane& p : map.planes) n += p.grid.size();
+  PlyWriter w;
+  w.element("vertex", n, std::string(kXyzRgb) + "property float esdf\nproperty int plane\n");
+  for (std::size_t pi = 0; pi < map.planes.size(); ++pi) {
+    const Plane& p = map.planes[pi];
+    for (int r = 0; r < p.grid.rows; ++r)
+      for (int c = 0; c < p.grid.cols; ++c) {
+        const Vec2 xy = p.grid.cellCenter(r, c);
+        const double d = p.grid.esdf_m[p.grid.index(r, c)];
+        unsigned char bgr[3];
+        esdfColour(d, esdf_max_m, bgr);
+        w.putColoured(p.world_from_plane * Vec3(xy.x(), xy.y(), 0.0), bgr);
+        w.put(static_cast<float>(d));
+        w.put(static_cast<int>(pi));
+      }
+  }
+  return w.write(path, "planemap ESDF: a point per cell, coloured by distance to the nearest obstacle");
+}
+
+Status writeGraphPly(const Map& map, const std::string& path) {
+  PlyWriter w;
+  w.element("vertex", map.vertices.size(), std::string(kXyzRgb) + "property int connection\n");
+  w.element("edge", map.edges.size(), "property int vertex1\nproperty int vertex2\nproperty float cost\nproperty int plane\n");
+  const unsigned char red[3] = {40, 40, 230};
+  for (const GraphVertex& v : map.vertices) {
+    w.putColoured(v.position, red);
+    w.put(v.connection);
+  }
+  for (const GraphEdge& e : map.edges) {
+    w.put(e.vertex_a);
+    w.put(e.vertex_b);
+    w.put(static_cast<float>(e.cost_m));
+    w.put(e.plane);
+  }
+  return w.write(path, "planemap plane graph: vertices on connection lines, edges = in-plane paths");
+}
+
+Status writeTrajectoryPly(const TrajectoryFile& t, const std::string& path, double v_max) {
+  PlyWriter w;
+  w.element("vertex", t.samples.size(), std::string(kXyzRgb) + "property float t\nproperty float speed\nproperty int plane\n");
+  w.element("edge", t.samples.empty() ? 0 : t.samples.size() - 1, "property int vertex1\nproperty int vertex2\n");
+  for (const TrajectorySample& s : t.samples) {
+    unsigned char bgr[3];
+    speedColour(std::abs(s.v), v_max, bgr);
+    w.putColoured(s.position, bgr);
+    w.put(static_cast<float>(s.t));
+    w.put(static_cast<float>(std::abs(s.v)));
+    w.put(s.plane);
+  }
+  for (std::size_t i = 1; i < t.samples.size(); ++i) {
+    w.put(static_cast<int>(i - 1));
+    w.put(static_cast<int>(i));
+  }
+  return w.write(path, "planemap trajectory: samples coloured by speed");
+}
+
+}  // namespace planemap::compiler
