@@ -31,13 +31,23 @@ planemap_add_library(compiler SHARED SOURCES
   src/render_overview.cpp
   src/render_speed.cpp
   src/ply_export.cpp
-  src/trajectory_file.cpp)
+  src/trajectory_file.cpp
+  src/report_html.cpp)
 target_include_directories(planemap_compiler SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${PLANEMAP_OPENCV_INCLUDE_DIR})
 target_compile_definitions(planemap_compiler PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(planemap_compiler
   PUBLIC planemap::common
   PRIVATE ${PCL_LIBRARIES} CGAL::CGAL ${PLANEMAP_OPENCV_IMGCODECS} ${PLANEMAP_OPENCV_IMGPROC} ${PLANEMAP_OPENCV_CORE} yaml-cpp
           nlohmann_json::nlohmann_json)
+
+include(${PROJECT_SOURCE_DIR}/cmake/PlanemapThreejs.cmake)
+target_compile_definitions(planemap_compiler PRIVATE
+  PLANEMAP_THREEJS_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/planemap/threejs")
+if(PLANEMAP_THREEJS_DIR)
+  target_compile_definitions(planemap_compiler PRIVATE PLANEMAP_THREEJS_BUILD_DIR="${PLANEMAP_THREEJS_DIR}")
+  install(FILES "${PLANEMAP_THREEJS_DIR}/three.min.js" "${PLANEMAP_THREEJS_DIR}/OrbitControls.js" "${PLANEMAP_THREEJS_DIR}/LICENSE"
+          DESTINATION "${CMAKE_INSTALL_DATADIR}/planemap/threejs")
+endif()
 
 add_executable(planemapc src/planemapc_main.cpp)
 target_link_libraries(planemapc PRIVATE planemap_compiler nlohmann_json::nlohmann_json)

@@ -74,5 +74,9 @@ if(TARGET planemap_runtime)
              $<TARGET_FILE:planemap-plan> $<TARGET_FILE:planemapc> $<TARGET_FILE:planemap-scenes>
              "${PROJECT_SOURCE_DIR}/docs")
     set_tests_properties(cli_planemap_plan PROPERTIES TIMEOUT 600)
+    add_test(NAME report_in_headless_chromium COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_report.sh"
+             $<TARGET_FILE:planemapc> $<TARGET_FILE:planemap-plan> $<TARGET_FILE:planemap-scenes>
+             "${CMAKE_CURRENT_BINARY_DIR}/report_screenshot.png")
+    set_tests_properties(report_in_headless_chromium PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
   endif()
 endif()

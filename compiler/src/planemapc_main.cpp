@@ -14,6 +14,8 @@
 #include "planemap/compiler/config_yaml.hpp"
 #include "planemap/compiler/pipeline.hpp"
 #include "planemap/compiler/render.hpp"
+#include "planemap/compiler/report_html.hpp"
+#include "planemap/compiler/cloud_io.hpp"
 #include "planemap/version.hpp"
 
 namespace pc = planemap::compiler;
@@ -57,8 +59,22 @@ Status loadConfig(const std::string& config_file, const std::vector<std::string>
   return Status::Ok();
 }
 
+/// Writes `text` to `path` through a temporary file.
+Status writeTextFile(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out || !(out << text)) return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
+  }
+  return Status::Ok();
+}
+
 int runBuild(const std::vector<std::string>& inputs, const std::string& output, const std::string& config_file,
-             const std::vector<std::string>& sets, bool verbose, bool quiet) {
+             const std::vector<std::string>& sets, bool verbose, bool quiet, const std::string& stats_path) {
   pc::CompilerConfig config;
   const Status config_status = loadConfig(config_file, sets, &config);
   if (!config_status.ok()) return fail(config_status.message());
@@ -75,6 +91,17 @@ int runBuild(const std::vector<std::string>& inputs, const std::string& output, 
   if (!s.ok()) return fail(s.message());
   s = planemap::writeMap(map, output);
   if (!s.ok()) return fail(s.message());
+  if (!stats_path.empty()) {
+    nlohmann::json stats = {{"map", output},
+                            {"input_points", report.input_points},
+                            {"non_finite_dropped", report.non_finite_dropped},
+                            {"analysed_points", report.analysed_points},
+                            {"total_ms", report.total_ms},
+                            {"stages", nlohmann::json::array()}};
+    for (const pc::StageReport& r : report.stages) stats["stages"].push_back({{"name", r.name}, {"ms", r.ms}, {"summary", r.summary}});
+    s = writeTextFile(stats_path, stats.dump(1) + "\n");
+    if (!s.ok()) return fail(s.message());
+  }
   planemap::MapFileSizes sizes;
   if (!quiet && planemap::mapFileSizes(output, &sizes).ok()) {
     std::printf("wrote %s: %zu planes, %zu connections, %zu vertices, %zu edges, %.1f KB in %.0f ms\n", output.c_str(),
@@ -84,13 +111,8 @@ int runBuild(const std::vector<std::string>& inputs, const std::string& output, 
   return 0;
 }
 
-int runInspect(const std::string& path, bool json) {
-  planemap::Map map;
-  Status s = planemap::readMap(path, &map);
-  if (!s.ok()) return fail(s.message());
-  planemap::MapFileSizes sizes;
-  s = planemap::mapFileSizes(path, &sizes);
-  if (!s.ok()) return fail(s.message());
+/// The summary `inspect --json` prints (and the report shows).
+nlohmann::json inspectJson(const std::string& path, const planemap::Map& map, const planemap::MapFileSizes& sizes) {
   nlohmann::json j;
   j["file"] = path;
   j["frame_id"] = map.meta.frame_id;
@@ -121,6 +143,17 @@ int runInspect(const std::string& path, bool json) {
   }
   j["graph"] = {{"vertices", vertices}, {"edges", edges}};
   j["bytes"] = {{"planes", sizes.planes}, {"connections", sizes.connections}, {"graph", sizes.graph}, {"total", sizes.total}};
+  return j;
+}
+
+int runInspect(const std::string& path, bool json) {
+  planemap::Map map;
+  Status s = planemap::readMap(path, &map);
+  if (!s.ok()) return fail(s.message());
+  planemap::MapFileSizes sizes;
+  s = planemap::mapFileSizes(path, &sizes);
+  if (!s.ok()) return fail(s.message());
+  const nlohmann::json j = inspectJson(path, map, sizes);
   if (json) {
     std::printf("%s\n", j.dump(1).c_str());
     return 0;
@@ -158,6 +191,8 @@ int main(int argc, char** argv) {
   build->add_option("--set", sets, "override one parameter: key=value (repeatable)");
   build->add_flag("-v,--verbose", verbose, "print the config used");
   build->add_flag("-q,--quiet", quiet, "print nothing on success");
+  std::string stats_path;
+  build->add_option("--stats", stats_path, "also write the per-stage timings and counts as JSON (for planemapc report)");
   build->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
 
   CLI::App* inspect = app.add_subcommand("inspect", "summarise a map (planes, connections, graph, bytes)");
@@ -178,6 +213,15 @@ int main(int argc, char** argv) {
   render->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
 
   bool markdown = false;
+  std::string report_out, cloud_path, report_stats, report_traj;
+  CLI::App* report = app.add_subcommand("report", "one self-contained HTML page: 3D scene with layer toggles, speed profile, summary, timings");
+  report->add_option("map", map_path, "map file")->required();
+  report->add_option("--trajectory", report_traj, "a trajectory from planemap-plan -o (.json carries the plan summary and the searched path)");
+  report->add_option("--cloud", cloud_path, "an input cloud to show a sample of (.pcd .ply .xyz)");
+  report->add_option("--stats", report_stats, "per-stage timings from planemapc build --stats");
+  report->add_option("-o,--output", report_out, "the HTML file to write")->required();
+  report->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+
   CLI::App* config_cmd = app.add_subcommand("config", "print the default config as YAML (a template for --config)");
   config_cmd->add_option("--config", config_file, "print this config file merged over the defaults instead");
   config_cmd->add_option("--set", sets, "override one parameter: key=value (repeatable)");
@@ -220,7 +264,46 @@ int main(int argc, char** argv) {
     for (const std::string& w : written) std::printf("%s\n", w.c_str());
     return 0;
   }
-  if (build->parsed()) return runBuild(inputs, output, config_file, sets, verbose, quiet);
+  if (report->parsed()) {
+    planemap::Map map;
+    Status s = planemap::readMap(map_path, &map);
+    if (!s.ok()) return fail(s.message());
+    planemap::MapFileSizes sizes;
+    s = planemap::mapFileSizes(map_path, &sizes);
+    if (!s.ok()) return fail(s.message());
+    pc::ReportInputs in;
+    in.map = &map;
+    in.title = map_path;
+    in.inspect_json = inspectJson(map_path, map, sizes).dump();
+    pc::TrajectoryFile trajectory;
+    if (!report_traj.empty()) {
+      s = pc::readTrajectoryFile(report_traj, map, &trajectory);
+      if (!s.ok()) return fail(s.message());
+      in.trajectory = &trajectory;
+    }
+    if (!report_stats.empty()) {
+      std::ifstream f(report_stats);
+      if (!f) return fail("cannot read stats file '" + report_stats + "'");
+      std::stringstream ss;
+      ss << f.rdbuf();
+      if (!nlohmann::json::accept(ss.str())) return fail("stats file '" + report_stats + "' is not JSON");
+      in.build_stats_json = ss.str();
+    }
+    if (!cloud_path.empty()) {
+      pc::PointCloud cloud;
+      pc::CloudLoadStats info;
+      s = pc::loadCloudFile(cloud_path, &cloud, &info);
+      if (!s.ok()) return fail(s.message());
+      const std::size_t step = std::max<std::size_t>(1, cloud.points.size() / 100000);
+      for (std::size_t i = 0; i < cloud.points.size(); i += step) in.cloud_sample.push_back(cloud.points[i]);
+    }
+    in.threejs_dir = pc::findThreejsDir();
+    s = pc::writeReportHtml(in, report_out);
+    if (!s.ok()) return fail(s.message());
+    std::printf("%s\n", report_out.c_str());
+    return 0;
+  }
+  if (build->parsed()) return runBuild(inputs, output, config_file, sets, verbose, quiet, stats_path);
   if (inspect->parsed()) return runInspect(map_path, json);
   if (validate->parsed()) {
     planemap::Map map;

@@ -99,6 +99,8 @@ Status readJson(const std::string& path, std::istream& in, TrajectoryFile* out) 
       out->samples.push_back(s);
       ++i;
     }
+    if (j.contains("plan") && j["plan"].is_object())
+      for (const auto& [k, v] : j["plan"].items()) out->plan_info.emplace_back(k, v.is_string() ? v.get<std::string>() : v.dump());
     if (j.contains("search_path") && j["search_path"].is_array())
       for (const auto& p : j["search_path"]) {
         if (!p.is_array() || p.size() != 3) return bad(path, "search_path points must be [x, y, z]");

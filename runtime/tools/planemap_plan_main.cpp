@@ -79,7 +79,11 @@ Status writeTrajectory(const rt::PlanResult& plan, const planemap::Map& map, con
   if (json) {
     nlohmann::json search = nlohmann::json::array();
     for (const planemap::Vec3& p : plan.search.path) search.push_back({p.x(), p.y(), p.z()});
-    out << nlohmann::json{{"rate_hz", rate_hz}, {"duration_s", traj.duration()}, {"planes", plan.planes},
+    const nlohmann::json summary = {{"status", rt::toString(plan.status)},  {"search_ms", plan.timings.search_ms},
+                                    {"optimize_ms", plan.timings.optimize_ms}, {"iterations", plan.iterations},
+                                    {"length_m", plan.length_m},                {"duration_s", plan.duration_s},
+                                    {"worst_constraint_violation", plan.check.worstViolation()}};
+    out << nlohmann::json{{"rate_hz", rate_hz}, {"duration_s", traj.duration()}, {"planes", plan.planes}, {"plan", summary},
                           {"search_path", search}, {"samples", samples}}.dump(1)
         << '\n';
   }

@@ -2,6 +2,7 @@
 // Trajectories written by planemap-plan (-o traj.csv | traj.json), read back for pictures,
 // exports and the report. Checked against the map they belong to.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "planemap/common/map.hpp"
@@ -20,6 +21,7 @@ struct TrajectorySample {
 struct TrajectoryFile {
   std::vector<TrajectorySample> samples;
   Vec3List search_path;  ///< the searched grid path (JSON files only)
+  std::vector<std::pair<std::string, std::string>> plan_info;  ///< the planner's summary (JSON files only)
 };
 
 /// Reads a CSV (header row with at least t,plane,x,y,z,yaw,v,omega) or JSON (`samples` array)
