@@ -1,6 +1,7 @@
 // A* on a plane grid (gridShortestPath) against Dijkstra over the whole grid (gridDistances).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -40,7 +41,18 @@ TEST(GridSearch, AStarEqualsDijkstraAndItsPathIsConnected) {
       const int to = cell(rng);
       std::vector<int> cells;
       const double d = gridShortestPath(g, from, to, 0.5, &cells);
-      const double want = g.esdf_m[static_cast<std::size_t>(to)] < 0.5f ? INFINITY : oracle[static_cast<std::size_t>(to)];
+      // A blocked target is still entered (callers judge it): from its best free neighbour.
+      double want = oracle[static_cast<std::size_t>(to)];
+      if (g.esdf_m[static_cast<std::size_t>(to)] < 0.5f) {
+        want = INFINITY;
+        for (int dr = -1; dr <= 1; ++dr)
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int r = to / g.cols + dr, c = to % g.cols + dc;
+            if ((dr || dc) && r >= 0 && c >= 0 && r < g.rows && c < g.cols && g.esdf_m[g.index(r, c)] >= 0.5f)
+              want = std::min(want, oracle[g.index(r, c)] + g.resolution_m * std::hypot(dr, dc));
+          }
+        if (to == from) want = 0.0;
+      }
       if (!std::isfinite(want)) {
         EXPECT_FALSE(std::isfinite(d));
         EXPECT_TRUE(cells.empty());
@@ -54,7 +66,9 @@ TEST(GridSearch, AStarEqualsDijkstraAndItsPathIsConnected) {
       for (std::size_t i = 1; i < cells.size(); ++i) {
         const int dr = std::abs(cells[i] / g.cols - cells[i - 1] / g.cols), dc = std::abs(cells[i] % g.cols - cells[i - 1] % g.cols);
         ASSERT_LE(std::max(dr, dc), 1);
-        ASSERT_GE(g.esdf_m[static_cast<std::size_t>(cells[i])], 0.5f);
+        if (cells[i] != to) {
+          ASSERT_GE(g.esdf_m[static_cast<std::size_t>(cells[i])], 0.5f);
+        }
         length += g.resolution_m * std::hypot(dr, dc);
       }
       EXPECT_NEAR(length, d, 1e-9);

@@ -81,11 +81,11 @@ struct Case {
   const char* reason;  // non-null: a known gap of the compiler, planned but not asserted
 };
 
-// Known compiler gaps (docs/compiler-results.md): building's lowest flight has no in-plane
-// edge; planes' stair_b and most spiral flights are not found.
+// Known compiler gaps (docs/compiler-results.md): planes' stair_b and most spiral flights are
+// not found.
 const Case kCases[] = {{"multilayer", nullptr},
                        {"platform", nullptr},
-                       {"building", "the lowest flight lacks its graph edge (issue 3)"},
+                       {"building", nullptr},
                        {"planes", "stair_b is not found (issue 3)"},
                        {"spiral_stairs", "most short flights are not found (issue 3)"}};
 

@@ -88,7 +88,7 @@ double gridShortestPath(const PlaneGrid& g, int from, int to, double clearance_m
       const int rr = r + dr[k], cc = c + dc[k];
       if (rr < 0 || cc < 0 || rr >= g.rows || cc >= g.cols) continue;
       const int n = rr * g.cols + cc;
-      if (g.esdf_m[static_cast<std::size_t>(n)] < clearance_m || ws.settled[static_cast<std::size_t>(n)]) continue;
+      if ((g.esdf_m[static_cast<std::size_t>(n)] < clearance_m && n != to) || ws.settled[static_cast<std::size_t>(n)]) continue;
       const double nd = d + step[k] * g.resolution_m;
       if (nd < ws.dist[static_cast<std::size_t>(n)]) {
         touch(n);

@@ -7,6 +7,7 @@
 #include <queue>
 
 #include "planemap/common/grid_search.hpp"
+#include "planemap/runtime/esdf_lookup.hpp"
 
 namespace planemap::runtime {
 namespace {
@@ -36,8 +37,11 @@ PlanStatus searchPath(const Map& map, const Location& start, const Location& goa
   const Plane& sp = map.planes[static_cast<std::size_t>(start.plane)];
   const Plane& gp = map.planes[static_cast<std::size_t>(goal.plane)];
   const int s_cell = cellIndexOf(sp, start.world), g_cell = cellIndexOf(gp, goal.world);
-  if (s_cell < 0 || sp.grid.esdf_m[static_cast<std::size_t>(s_cell)] < config.clearance_m) return PlanStatus::kStartOccupied;
-  if (g_cell < 0 || gp.grid.esdf_m[static_cast<std::size_t>(g_cell)] < config.clearance_m) return PlanStatus::kGoalOccupied;
+  auto clearanceAt = [](const Plane& p, const Vec3& world) {
+    return esdfBilinear(p.grid, (p.world_from_plane.inverse() * world).head<2>());
+  };
+  if (s_cell < 0 || clearanceAt(sp, start.world) < config.endpoint_clearance_m) return PlanStatus::kStartOccupied;
+  if (g_cell < 0 || clearanceAt(gp, goal.world) < config.endpoint_clearance_m) return PlanStatus::kGoalOccupied;
 
   // Nodes: the map's vertices, then the start (V) and the goal (V + 1).
   const int V = static_cast<int>(map.vertices.size());

@@ -59,6 +59,8 @@ Status validatePlannerConfig(const PlannerConfig& c) {
   if (!(r.stair_heading_max_rad > 0 && r.stair_heading_max_rad < M_PI / 2))
     return bad("robot.stair_heading_max_rad must be in (0, pi/2)");
   if (!(r.safety_distance_m > 0)) return bad("robot.safety_distance_m must be > 0");
+  if (!(r.endpoint_clearance_fraction > 0 && r.endpoint_clearance_fraction <= 1))
+    return bad("robot.endpoint_clearance_fraction must be in (0, 1]");
   if (!(o.segment_length_m > 0)) return bad("optimizer.segment_length_m must be > 0");
   if (!(o.max_segment_length_m >= o.segment_length_m)) return bad("optimizer.max_segment_length_m must be >= segment_length_m");
   if (o.dynamics_node_stride < 1) return bad("optimizer.dynamics_node_stride must be >= 1");
@@ -120,7 +122,8 @@ PlanResult Planner::plan(const Query& q) const {
   // Search.
   t0 = Clock::now();
   SearchConfig search_config;
-  search_config.clearance_m = config_.robot.safety_distance_m + config_.optimizer.clearance_margin_m;
+  search_config.clearance_m = config_.robot.safety_distance_m;
+  search_config.endpoint_clearance_m = config_.robot.endpoint_clearance_fraction * config_.robot.safety_distance_m;
   const PlanStatus search_status = searchPath(map_, start, goal, search_config, &result.search);
   result.timings.search_ms = msSince(t0);
   if (search_status == PlanStatus::kStartOccupied)

@@ -45,6 +45,7 @@ const std::vector<Binding>& bindings() {
     PM_REAL("robot.min_speed_ratio", robot.min_speed_ratio, 0.01, 1.0, "the ratios never fall below this");
     PM_REAL("robot.stair_heading_max_rad", robot.stair_heading_max_rad, 0.001, 1.5, "on stairs the heading stays this close to the ascent line [rad]");
     PM_REAL("robot.safety_distance_m", robot.safety_distance_m, 0.01, 5.0, "ESDF at the robot's centre stays above this; also the search's clearance [m]");
+    PM_REAL("robot.endpoint_clearance_fraction", robot.endpoint_clearance_fraction, 0.01, 1.0, "a start or goal this fraction of d_s from an obstacle is still accepted");
     PM_REAL("optimizer.segment_length_m", optimizer.segment_length_m, 0.1, 20.0, "about this much path per polynomial segment [m]");
     PM_REAL("optimizer.max_segment_length_m", optimizer.max_segment_length_m, 0.1, 50.0, "no segment may grow longer than this [m]");
     PM_INT("optimizer.min_segments_per_plane", optimizer.min_segments_per_plane, 1, 20, "each plane's part has at least this many segments");

@@ -12,7 +12,9 @@ namespace planemap {
 /// receives each cell's predecessor (-1 at the source and where unreachable).
 std::vector<double> gridDistances(const PlaneGrid& grid, int from, double clearance_m, std::vector<int>* parent = nullptr);
 
-/// A* (octile-distance heuristic) from `from` to `to`: the path length [m] (+inf if unreachable)
+/// A* (octile-distance heuristic) from `from` to `to` through cells whose ESDF is at least
+/// `clearance_m` (the source and the target themselves are exempt: callers check them): the
+/// path length [m] (+inf if unreachable)
 /// and, optionally, its cells from `from` to `to`. Reuses a per-thread workspace, so repeated
 /// searches on large grids cost only the cells they visit.
 double gridShortestPath(const PlaneGrid& grid, int from, int to, double clearance_m, std::vector<int>* cells);

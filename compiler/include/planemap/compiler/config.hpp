@@ -69,7 +69,7 @@ struct GridConfig {
   double resolution_m = 0.1;          ///< cell size [m]
   int fill_holes_cells = 1;           ///< morphological closing radius for the Safe mask [cells]
   double overlap_depth_m = 1.0;       ///< how far past a connection line Overlap is marked [m]
-  double line_fill_m = 0.3;           ///< Unknown cells this close to a line on the plane's own side become Safe [m]
+  double line_fill_m = 0.6;           ///< Unknown cells this close to a line on the plane's own side become Safe [m]
   double alpha_m = 0.15;              ///< alpha-shape radius for vertical planes' boundaries [m]
   double obstacle_floor_m = -0.05;    ///< obstacle points lower than this above a plane are ignored [m]
 };

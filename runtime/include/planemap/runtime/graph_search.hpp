@@ -11,7 +11,8 @@
 namespace planemap::runtime {
 
 struct SearchConfig {
-  double clearance_m = 0.3;  ///< cells with ESDF below this are not entered [m]
+  double clearance_m = 0.3;           ///< cells with ESDF below this are not entered [m]
+  double endpoint_clearance_m = 0.27;  ///< the start and the goal are occupied where the (bilinear) ESDF is below this [m]
 };
 
 struct SearchResult {
@@ -22,7 +23,9 @@ struct SearchResult {
   std::vector<int> path_plane;   ///< plane of each path point
 };
 
-/// Fills `result`, or returns kStartOccupied, kGoalOccupied or kNoValidPath.
+/// Fills `result`, or returns kStartOccupied, kGoalOccupied or kNoValidPath. The start and the
+/// goal are judged by the ESDF at their exact positions against endpoint_clearance_m, so a robot
+/// a little inside the clearance (drifted off its plan) can still replan out of it.
 PlanStatus searchPath(const Map& map, const Location& start, const Location& goal, const SearchConfig& config,
                       SearchResult* result);
 

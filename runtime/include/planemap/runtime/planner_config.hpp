@@ -19,6 +19,9 @@ struct RobotLimits {
   double min_speed_ratio = 0.1;
   double stair_heading_max_rad = 0.1745;  ///< θ_s: on stairs the heading stays this close to the ascent line [rad]
   double safety_distance_m = 0.3;         ///< d_s: ESDF at the robot's centre stays above this [m]
+  /// A start or goal this fraction of d_s from an obstacle is still accepted (a robot that
+  /// drifted off its plan can replan out of the zone); closer is start/goal occupied.
+  double endpoint_clearance_fraction = 0.9;
 };
 
 /// How the MS trajectory is laid out and solved.
