@@ -126,12 +126,12 @@ int main(int argc, char** argv) {
     void (*apply)(rt::PlannerConfig*);
   };
   const Variant variants[] = {
-      {"default: exact Hessian, 16 Simpson intervals", [](rt::PlannerConfig*) {}},
+      {"default: exact Hessian, 16 Simpson intervals, dynamics rows at every 2nd node, 3 % margin", [](rt::PlannerConfig*) {}},
       {"limited-memory BFGS Hessian", [](rt::PlannerConfig* c) { c->optimizer.exact_hessian = false; }},
       {"8 Simpson intervals", [](rt::PlannerConfig* c) { c->optimizer.simpson_intervals = 8; }},
-      {"dynamics rows at every 2nd node, 3 % margin", [](rt::PlannerConfig* c) { c->optimizer.dynamics_node_stride = 2; c->optimizer.constraint_margin = 0.03; }},
+      {"dynamics rows at every node, 1 % margin", [](rt::PlannerConfig* c) { c->optimizer.dynamics_node_stride = 1; c->optimizer.constraint_margin = 0.01; }},
       {"segments of 3 m", [](rt::PlannerConfig* c) { c->optimizer.segment_length_m = 3.0; c->optimizer.max_segment_length_m = 4.0; }},
-      {"no constraint margins", [](rt::PlannerConfig* c) { c->optimizer.constraint_margin = 0.0; c->optimizer.clearance_margin_m = 0.0; }},
+      {"no constraint margins (dynamics rows at every node)", [](rt::PlannerConfig* c) { c->optimizer.dynamics_node_stride = 1; c->optimizer.constraint_margin = 0.0; c->optimizer.clearance_margin_m = 0.0; }},
   };
   Row def;
   for (const Variant& v : variants) {

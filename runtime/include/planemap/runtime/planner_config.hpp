@@ -27,14 +27,14 @@ struct RobotLimits {
 /// How the MS trajectory is laid out and solved.
 struct OptimizerConfig {
   double segment_length_m = 1.5;    ///< about this much path per polynomial segment [m]
-  int dynamics_node_stride = 1;     ///< speed, coupling, acceleration and stair rows at every this-th node
+  int dynamics_node_stride = 2;     ///< speed, coupling, acceleration and stair rows at every this-th node
   double max_segment_length_m = 2.0;  ///< no segment may grow longer than this [m]
   int min_segments_per_plane = 2;   ///< each plane's part has at least this many segments
   int simpson_intervals = 16;       ///< Simpson intervals per segment (even); constraints are imposed at its nodes
   double jerk_weight_yaw = 0.33;    ///< W_θθ of the objective [s^5/rad^2]
   double jerk_weight_arc = 1.0;     ///< W_ss of the objective [s^5/m^2]
   double time_weight = 20.0;        ///< ε_T, weight of the duration [1/s]
-  double constraint_margin = 0.01;  ///< constraints are imposed this fraction inside the limits, so that
+  double constraint_margin = 0.03;  ///< constraints are imposed this fraction inside the limits, so that
                                     ///< the trajectory between the nodes stays within them
   double clearance_margin_m = 0.03; ///< the nodes keep d_s plus this from obstacles, for the same reason [m]
   double min_segment_duration_s = 0.2;  ///< [s]
