@@ -25,34 +25,44 @@ double r3(double v) { return std::round(v * 1000.0) / 1000.0; }
 nlohmann::json sceneData(const ReportInputs& in) {
   const Map& map = *in.map;
   nlohmann::json d;
-  // Planes: two triangles per Safe / Interline cell, coloured by kind.
-  std::vector<double> pos;
-  std::vector<int> col;
+  // Planes: one indexed mesh per plane (corners shared, two triangles per Safe / Interline
+  // cell), coloured by kind.
+  nlohmann::json planes = nlohmann::json::array();
   for (const Plane& p : map.planes) {
     unsigned char c[3];
     kindColour(p.kind, c);
     const PlaneGrid& g = p.grid;
+    std::vector<int> corner(static_cast<std::size_t>((g.rows + 1) * (g.cols + 1)), -1);
+    std::vector<double> pos;
+    std::vector<int> index;
+    auto cornerIndex = [&](int r, int k) {
+      int& id = corner[static_cast<std::size_t>(r * (g.cols + 1) + k)];
+      if (id < 0) {
+        const Vec2 xy = g.origin_m + g.resolution_m * Vec2(k, r);
+        const Vec3 w = p.world_from_plane * Vec3(xy.x(), xy.y(), 0.0);
+        id = static_cast<int>(pos.size() / 3);
+        pos.insert(pos.end(), {r3(w.x()), r3(w.y()), r3(w.z())});
+      }
+      return id;
+    };
     for (int r = 0; r < g.rows; ++r)
       for (int k = 0; k < g.cols; ++k) {
         const CellState s = g.state(r, k);
         if (s != CellState::kSafe && s != CellState::kInterline) continue;
-        const Vec2 o = g.origin_m + g.resolution_m * Vec2(k, r);
-        const Vec2 q[6] = {o, o + Vec2(g.resolution_m, 0), o + Vec2(g.resolution_m, g.resolution_m),
-                           o, o + Vec2(g.resolution_m, g.resolution_m), o + Vec2(0, g.resolution_m)};
-        for (const Vec2& v : q) {
-          const Vec3 w = p.world_from_plane * Vec3(v.x(), v.y(), 0.0);
-          pos.insert(pos.end(), {r3(w.x()), r3(w.y()), r3(w.z())});
-          col.insert(col.end(), {c[2], c[1], c[0]});
-        }
+        const int c00 = cornerIndex(r, k), c01 = cornerIndex(r, k + 1), c11 = cornerIndex(r + 1, k + 1), c10 = cornerIndex(r + 1, k);
+        index.insert(index.end(), {c00, c01, c11, c00, c11, c10});
       }
+    if (index.empty()) continue;
+    planes.push_back({{"colour", {c[2], c[1], c[0]}}, {"position", pos}, {"index", index}});
   }
-  d["planes"] = {{"position", pos}, {"colour", col}};
+  d["planes"] = planes;
+  std::vector<double> pos;
+  std::vector<int> col;
   // ESDF: a point per free cell (every second cell on large maps), coloured by distance.
   std::size_t free_cells = 0;
   for (const Plane& p : map.planes)
     for (float e : p.grid.esdf_m) free_cells += e > 0.0f;
   const int stride = free_cells > 150000 ? 2 : 1;
-  pos.clear(), col.clear();
   for (const Plane& p : map.planes)
     for (int r = 0; r < p.grid.rows; r += stride)
       for (int k = 0; k < p.grid.cols; k += stride) {
@@ -144,9 +154,12 @@ const char* kScript = R"js(
     return g;
   }
   function add(name, obj) { layers[name] = layers[name] || new THREE.Group(); layers[name].add(obj); scene.add(layers[name]); }
-  if (D.planes.position.length)
-    add('planes', new THREE.Mesh(geometry(D.planes.position, D.planes.colour),
-                                 new THREE.MeshBasicMaterial({ vertexColors: true, side: THREE.DoubleSide })));
+  for (const p of D.planes) {
+    const g = geometry(p.position);
+    g.setIndex(p.index);
+    const colour = new THREE.Color(p.colour[0] / 255, p.colour[1] / 255, p.colour[2] / 255);
+    add('planes', new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: colour, side: THREE.DoubleSide })));
+  }
   if (D.esdf.position.length)
     add('esdf', new THREE.Points(geometry(D.esdf.position, D.esdf.colour), new THREE.PointsMaterial({ size: 0.08, vertexColors: true })));
   if (D.cloud.length)
