@@ -70,16 +70,18 @@ TEST(RealData, StairsHeightmapGivesAStairBetweenTwoLevels) {
   EXPECT_EQ(neighbours(map, stair).size(), 2u);
 }
 
-TEST(RealData, RoomScanFloorIsTheLargestPlaneAndItsCeilingIsDropped) {
+TEST(RealData, RoomScanGivesOneFloor) {
   REQUIRE_SHARED_DATA("room_scan.pcd");
   const Map map = compile("room_scan.pcd");
-  ASSERT_FALSE(map.planes.empty());
-  const Plane* largest = &map.planes[0];
-  for (const Plane& p : map.planes) {
-    if (p.grid.size() > largest->grid.size()) largest = &p;
-  }
-  EXPECT_EQ(largest->kind, PlaneKind::kFloor);
-  for (const Plane& p : map.planes) EXPECT_GE(p.offset(), largest->offset() - 0.1) << "a plane below the floor";
+  // One floor: the ceiling seen from below, its pieces and the false stairs where walls meet it
+  // are all dropped.
+  ASSERT_EQ(map.planes.size(), 1u);
+  const Plane& floor = map.planes[0];
+  EXPECT_EQ(floor.kind, PlaneKind::kFloor);
+  EXPECT_NEAR(floor.offset(), -1.27, 0.1);  // the scan's floor height
+  std::size_t safe = 0;
+  for (std::uint8_t s : floor.grid.states) safe += s == static_cast<std::uint8_t>(CellState::kSafe);
+  EXPECT_GT(static_cast<double>(safe) * floor.grid.resolution_m * floor.grid.resolution_m, 10.0);
 }
 
 TEST(RealData, MultilayerScene20Compiles) {

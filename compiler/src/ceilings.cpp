@@ -2,7 +2,8 @@
 // plane. It is told from a real upper floor by three things together: nothing leads to it (no
 // connection), a traversable plane lies under most of it, and nothing stands on it. A "stair"
 // connected to nothing is dropped too: a flight leads somewhere (where walls meet a ceiling,
-// clutter can look like one).
+// clutter can look like one). Unconnected level pieces at a dropped ceiling's height, with
+// nothing on them, are pieces of that ceiling.
 #include <cmath>
 #include <unordered_set>
 
@@ -11,6 +12,23 @@
 #include "plane_fit.hpp"
 
 namespace planemap::compiler {
+namespace {
+
+/// No obstacle point stands on the plane: none from 0.1 m up to the robot's height over it.
+bool nothingStandsOn(const PlaneGeometry& P, const PointList& obstacles, const RobotConfig& robot) {
+  const Isometry3 inv = P.world_from_plane.inverse();
+  std::unordered_set<std::int64_t> cells;
+  for (const Vec2& p : P.points2d) cells.insert(detail::cellKey(detail::cellIndex(p.x(), 0.2), detail::cellIndex(p.y(), 0.2), 0));
+  std::size_t standing = 0;
+  for (const Point3f& o : obstacles) {
+    const Vec3 q = inv * o.cast<double>();
+    if (q.z() < 0.1 || q.z() > robot.height_m) continue;
+    standing += cells.count(detail::cellKey(detail::cellIndex(q.x(), 0.2), detail::cellIndex(q.y(), 0.2), 0)) ? 1 : 0;
+  }
+  return standing < 10;
+}
+
+}  // namespace
 
 int dropCeilings(std::vector<PlaneGeometry>* planes, std::vector<Connection>* connections, const PointList& obstacles,
                  const RobotConfig& robot) {
@@ -44,20 +62,20 @@ int dropCeilings(std::vector<PlaneGeometry>* planes, std::vector<Connection>* co
       }
       covered = total > 0 && inside * 2 >= total;
     }
-    if (!covered) continue;
-    // Nothing stands on it: no obstacle point from 0.1 m up to the robot's height over it.
-    const Isometry3 inv = P.world_from_plane.inverse();
-    std::unordered_set<std::int64_t> cells;
-    for (const Vec2& p : P.points2d) {
-      cells.insert(detail::cellKey(detail::cellIndex(p.x(), 0.2), detail::cellIndex(p.y(), 0.2), 0));
+    if (covered && nothingStandsOn(P, obstacles, robot)) drop[i] = true;
+  }
+  // Pieces of the same ceiling (split by lamps or beams, or over floor the scan did not see):
+  // unconnected level planes at a dropped ceiling's height with nothing standing on them.
+  for (std::size_t i = 0; i < n; ++i) {
+    const PlaneGeometry& P = (*planes)[i];
+    if (connected[i] || drop[i] || P.kind != PlaneKind::kFloor || P.points2d.empty()) continue;
+    bool level_with_ceiling = false;
+    for (std::size_t j = 0; j < n && !level_with_ceiling; ++j) {
+      const PlaneGeometry& C = (*planes)[j];
+      level_with_ceiling = j != i && drop[j] && C.kind == PlaneKind::kFloor &&
+                           std::abs(C.world_from_plane.translation().z() - P.world_from_plane.translation().z()) < 0.15;
     }
-    std::size_t standing = 0;
-    for (const Point3f& o : obstacles) {
-      const Vec3 q = inv * o.cast<double>();
-      if (q.z() < 0.1 || q.z() > robot.height_m) continue;
-      standing += cells.count(detail::cellKey(detail::cellIndex(q.x(), 0.2), detail::cellIndex(q.y(), 0.2), 0)) ? 1 : 0;
-    }
-    if (standing < 10) drop[i] = true;
+    if (level_with_ceiling && nothingStandsOn(P, obstacles, robot)) drop[i] = true;
   }
   std::vector<int> remap(n, -1);
   std::vector<PlaneGeometry> kept;
