@@ -32,7 +32,8 @@ planemap_add_library(compiler SHARED SOURCES
   src/render_speed.cpp
   src/ply_export.cpp
   src/trajectory_file.cpp
-  src/report_html.cpp)
+  src/report_html.cpp
+  src/file_output.cpp)
 target_include_directories(planemap_compiler SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${PLANEMAP_OPENCV_INCLUDE_DIR})
 target_compile_definitions(planemap_compiler PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(planemap_compiler

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "file_output.hpp"
 #include "planemap/compiler/render.hpp"
 
 namespace planemap::compiler {
@@ -33,21 +34,8 @@ class PlyWriter {
     put(bgr[0]);
   }
   Status write(const std::string& path, const std::string& comment) const {
-    const std::string tmp = path + ".tmp";
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) return Status(StatusCode::kIoError, "cannot write '" + path + "'");
-      out << "ply\nformat binary_little_endian 1.0\ncomment " << comment << "\n" << header_.str() << "end_header\n";
-      out.write(body_.data(), static_cast<std::streamsize>(body_.size()));
-      if (!out.good()) return Status(StatusCode::kIoError, "cannot write '" + path + "'");
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-      std::filesystem::remove(tmp, ec);
-      return Status(StatusCode::kIoError, "cannot write '" + path + "'");
-    }
-    return Status::Ok();
+    return writeFileAtomically(path, "ply\nformat binary_little_endian 1.0\ncomment " + comment + "\n" + header_.str() +
+                                         "end_header\n" + body_);
   }
 
  private:

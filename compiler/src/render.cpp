@@ -1,6 +1,8 @@
 // Plane pictures with OpenCV: state grids and ESDFs, titled, with legends and scale bars.
 #include "planemap/compiler/render.hpp"
 
+#include "file_output.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -161,10 +163,8 @@ Status renderPlaneImages(const Map& map, const std::string& dir, const RenderCon
     for (const auto& [img, what] : {std::make_pair(&states, "states"), std::make_pair(&esdf, "esdf")}) {
       std::snprintf(name, sizeof(name), "plane_%02d_%s.png", p.id, what);
       const std::string path = (std::filesystem::path(dir) / name).string();
-      const std::string tmp = path + ".tmp.png";
-      if (!cv::imwrite(tmp, *img)) return Status(StatusCode::kIoError, "cannot write '" + path + "'");
-      std::filesystem::rename(tmp, path, ec);
-      if (ec) return Status(StatusCode::kIoError, "cannot move '" + tmp + "' to '" + path + "'");
+      const Status s = writePngAtomically(path, *img);
+      if (!s.ok()) return s;
       written->push_back(path);
     }
   }

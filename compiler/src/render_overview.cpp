@@ -1,7 +1,6 @@
 // The 3D overview: a fixed oblique orthographic view of every plane's drivable cells coloured
 // by kind (painter's order), the connection lines, the plane graph, and the searched path and
 // the trajectory coloured by speed.
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -9,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "file_output.hpp"
 #include "planemap/compiler/render.hpp"
 
 namespace planemap::compiler {
@@ -16,15 +16,6 @@ namespace {
 
 cv::Point px(const Eigen::Vector2d& p) { return cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))); }
 cv::Scalar bgr(const unsigned char c[3]) { return cv::Scalar(c[0], c[1], c[2]); }
-
-Status writePng(const cv::Mat& img, const std::string& path) {
-  const std::string tmp = path + ".tmp.png";
-  if (!cv::imwrite(tmp, img)) return Status(StatusCode::kIoError, "cannot write '" + path + "'");
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Status(StatusCode::kIoError, "cannot move '" + tmp + "' to '" + path + "'");
-  return Status::Ok();
-}
 
 bool drivable(CellState s) { return s == CellState::kSafe || s == CellState::kInterline; }
 
@@ -165,7 +156,7 @@ Status renderOverview(const Map& map, const TrajectoryFile* traj, const std::str
     cv::putText(img, buf, cv::Point(lx + 26, ly + 10), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     cv::putText(img, "0", cv::Point(lx + 26, ly + 150), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
-  return writePng(img, path);
+  return writePngAtomically(path, img);
 }
 
 }  // namespace planemap::compiler

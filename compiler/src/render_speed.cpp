@@ -1,6 +1,5 @@
 // The speed plot: v(t) over the slope speed limit in force, ω(t) within the turn-rate limit the
 // v-ω coupling leaves, plane switches as vertical lines (the paper's Fig. 6).
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -8,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "file_output.hpp"
 #include "planemap/compiler/ply_export.hpp"
 #include "planemap/compiler/render.hpp"
 
@@ -116,12 +116,7 @@ Status renderSpeedPlot(const TrajectoryFile& t, const std::string& path, const R
   if (!limits)
     cv::putText(img, "(the trajectory file has no v_limit / omega_limit columns)", cv::Point(15, 45), cv::FONT_HERSHEY_SIMPLEX,
                 0.45, axis, 1, cv::LINE_AA);
-  const std::string tmp = path + ".tmp.png";
-  if (!cv::imwrite(tmp, img)) return Status(StatusCode::kIoError, "cannot write '" + path + "'");
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Status(StatusCode::kIoError, "cannot move '" + tmp + "' to '" + path + "'");
-  return Status::Ok();
+  return writePngAtomically(path, img);
 }
 
 Status renderAll(const Map& map, const TrajectoryFile* traj, const std::string& dir, const RenderConfig& config,

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "file_output.hpp"
 #include "planemap/compiler/render.hpp"
 
 namespace planemap::compiler {
@@ -324,20 +325,7 @@ Status writeReportHtml(const ReportInputs& in, const std::string& path) {
        << "<script>\n" << orbit << "\n</script>\n"
        << "<script>const DATA = " << sceneData(in).dump() << ";</script>\n"
        << "<script>" << kScript << "</script>\n</body></html>\n";
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Status(StatusCode::kIoError, "cannot write '" + path + "'");
-    out << html.str();
-    if (!out.good()) return Status(StatusCode::kIoError, "cannot write '" + path + "'");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return Status(StatusCode::kIoError, "cannot write '" + path + "'");
-  }
-  return Status::Ok();
+  return writeFileAtomically(path, html.str());
 }
 
 }  // namespace planemap::compiler

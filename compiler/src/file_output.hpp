@@ -1,0 +1,17 @@
+#pragma once
+// Output files are written under a temporary name and renamed, so a reader never sees a
+// half-written picture, export or report (internal to the compiler library).
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "planemap/common/status.hpp"
+
+namespace planemap::compiler {
+
+/// Writes `bytes` to `path` atomically.
+Status writeFileAtomically(const std::string& path, const std::string& bytes);
+/// Writes `image` as PNG to `path` atomically.
+Status writePngAtomically(const std::string& path, const cv::Mat& image);
+
+}  // namespace planemap::compiler
