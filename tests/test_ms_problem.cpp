@@ -2,13 +2,27 @@
 // hand-made two-plane map; the quintic Hermite basis and the sampler against their definitions.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <random>
 
 #include "planemap/common/geometry.hpp"
 #include "planemap/runtime/esdf_lookup.hpp"
 #include "planemap/runtime/ms_problem.hpp"
 #include "planemap/runtime/speed_limit.hpp"
+
+// Every allocation in this test binary is counted, so a test can show that sampling a
+// trajectory allocates nothing.
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace planemap::runtime {
 namespace {
@@ -161,6 +175,32 @@ TEST(MsProblem, TrajectoryReproducesKnotDataAndShootingIntegral) {
     const Vec3 world = s.world_from_plane * Vec3(integrated.x(), integrated.y(), 0.0);
     EXPECT_LT((world - b.position).norm(), 1e-6) << "segment " << k;
   }
+}
+
+TEST(Trajectory, SampleFindsTheRightSegmentAndAllocatesNothing) {
+  Fixture f;
+  MsProblem p(f.map, f.spec, f.limits, f.config);
+  std::mt19937 rng(13);
+  const std::vector<double> x = randomPoint(p, &rng);
+  const Trajectory t = p.trajectory(x.data());
+  const auto& segs = t.segments();
+  // The segment found by binary search is the one a linear scan finds.
+  for (int i = 0; i <= 1000; ++i) {
+    const double time = t.duration() * i / 1000.0;
+    std::size_t k = 0;
+    while (k + 1 < segs.size() && segs[k + 1].t0 <= time) ++k;
+    EXPECT_EQ(t.sample(time).plane, segs[k].plane) << time;
+  }
+  // Outside [0, duration] the state is clamped to the ends.
+  EXPECT_EQ(t.sample(-5.0).position, t.sample(0.0).position);
+  EXPECT_EQ(t.sample(t.duration() + 5.0).position, t.sample(t.duration()).position);
+  const long before = g_allocations.load();
+  double sink = 0.0;
+  for (int i = 0; i < 10000; ++i) sink += t.sample(t.duration() * (i % 997) / 997.0).v;
+  EXPECT_EQ(g_allocations.load(), before) << "sample() allocated";
+  EXPECT_TRUE(std::isfinite(sink));
+  // The counter does count: one vector, at least one allocation.
+  { std::vector<double> probe(16, sink); EXPECT_GT(g_allocations.load(), before); }
 }
 
 TEST(MsProblem, EsdfBilinearGradientAndExactness) {
