@@ -119,7 +119,8 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_file, "planner config YAML (see docs/parameters-runtime.md)");
   app.add_option("--set", sets, "override one parameter: key=value (repeatable)");
   app.add_option("-o,--output", output, "write the sampled trajectory: .csv or .json");
-  app.add_option("--rate", rate_hz, "sampling rate of --output [Hz]")->check(CLI::PositiveNumber);
+  app.add_option("--rate", rate_hz, "sampling rate of --output [Hz]")->check(CLI::PositiveNumber)->capture_default_str();
+  app.footer("Exit status: 0 planned; 1 bad arguments, config or map; 2 the planner failed (status printed).");
   app.add_flag("--json", json, "print the outcome as one JSON object");
   app.add_flag("--print-config", print_config, "print the config (defaults, --config, --set) as YAML and exit");
   app.add_flag("--markdown", markdown, "print the parameter table of docs/parameters-runtime.md and exit");
