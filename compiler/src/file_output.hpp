@@ -3,9 +3,11 @@
 // half-written picture, export or report (internal to the compiler library).
 #include <string>
 
-#include <opencv2/core.hpp>
-
 #include "planemap/common/status.hpp"
+
+namespace cv {
+class Mat;
+}
 
 namespace planemap::compiler {
 

@@ -16,6 +16,7 @@
 #include "planemap/compiler/render.hpp"
 #include "planemap/compiler/report_html.hpp"
 #include "planemap/compiler/cloud_io.hpp"
+#include "file_output.hpp"
 #include "planemap/version.hpp"
 
 namespace pc = planemap::compiler;
@@ -59,20 +60,6 @@ Status loadConfig(const std::string& config_file, const std::vector<std::string>
   return Status::Ok();
 }
 
-/// Writes `text` to `path` through a temporary file.
-Status writeTextFile(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out || !(out << text)) return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
-  }
-  return Status::Ok();
-}
-
 int runBuild(const std::vector<std::string>& inputs, const std::string& output, const std::string& config_file,
              const std::vector<std::string>& sets, bool verbose, bool quiet, const std::string& stats_path) {
   pc::CompilerConfig config;
@@ -99,7 +86,7 @@ int runBuild(const std::vector<std::string>& inputs, const std::string& output, 
                             {"total_ms", report.total_ms},
                             {"stages", nlohmann::json::array()}};
     for (const pc::StageReport& r : report.stages) stats["stages"].push_back({{"name", r.name}, {"ms", r.ms}, {"summary", r.summary}});
-    s = writeTextFile(stats_path, stats.dump(1) + "\n");
+    s = pc::writeFileAtomically(stats_path, stats.dump(1) + "\n");
     if (!s.ok()) return fail(s.message());
   }
   planemap::MapFileSizes sizes;

@@ -46,38 +46,22 @@ class PlyWriter {
 const char* kXyzRgb =
     "property float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n";
 
-bool drivable(CellState s) { return s == CellState::kSafe || s == CellState::kInterline; }
-
 }  // namespace
 
 Status writePlanesPly(const Map& map, const std::string& path) {
   struct Face {
     int a, b, c, plane;
   };
-  std::vector<Vec3> vertices;
+  Vec3List vertices;
   std::vector<int> vertex_plane;
   std::vector<Face> faces;
   for (std::size_t pi = 0; pi < map.planes.size(); ++pi) {
-    const Plane& p = map.planes[pi];
-    const PlaneGrid& g = p.grid;
-    std::vector<int> corner(static_cast<std::size_t>((g.rows + 1) * (g.cols + 1)), -1);
-    auto cornerIndex = [&](int r, int c) {
-      int& id = corner[static_cast<std::size_t>(r * (g.cols + 1) + c)];
-      if (id < 0) {
-        const Vec2 xy = g.origin_m + g.resolution_m * Vec2(c, r);
-        id = static_cast<int>(vertices.size());
-        vertices.push_back(p.world_from_plane * Vec3(xy.x(), xy.y(), 0.0));
-        vertex_plane.push_back(static_cast<int>(pi));
-      }
-      return id;
-    };
-    for (int r = 0; r < g.rows; ++r)
-      for (int c = 0; c < g.cols; ++c) {
-        if (!drivable(g.state(r, c))) continue;
-        const int a = cornerIndex(r, c), b = cornerIndex(r, c + 1), d = cornerIndex(r + 1, c + 1), e = cornerIndex(r + 1, c);
-        faces.push_back({a, b, d, static_cast<int>(pi)});
-        faces.push_back({a, d, e, static_cast<int>(pi)});
-      }
+    const CellMesh mesh = drivableMesh(map.planes[pi]);
+    const int base = static_cast<int>(vertices.size());
+    vertices.insert(vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
+    vertex_plane.insert(vertex_plane.end(), mesh.vertices.size(), static_cast<int>(pi));
+    for (std::size_t t = 0; t + 2 < mesh.triangles.size(); t += 3)
+      faces.push_back({base + mesh.triangles[t], base + mesh.triangles[t + 1], base + mesh.triangles[t + 2], static_cast<int>(pi)});
   }
   PlyWriter w;
   w.element("vertex", vertices.size(), kXyzRgb);

@@ -86,6 +86,28 @@ const cv::Mat& colourTable(int map) {
 }
 }  // namespace
 
+CellMesh drivableMesh(const Plane& p) {
+  const PlaneGrid& g = p.grid;
+  CellMesh mesh;
+  std::vector<int> corner(static_cast<std::size_t>((g.rows + 1) * (g.cols + 1)), -1);
+  auto cornerIndex = [&](int r, int c) {
+    int& id = corner[static_cast<std::size_t>(r * (g.cols + 1) + c)];
+    if (id < 0) {
+      const Vec2 xy = g.origin_m + g.resolution_m * Vec2(c, r);
+      id = static_cast<int>(mesh.vertices.size());
+      mesh.vertices.push_back(p.world_from_plane * Vec3(xy.x(), xy.y(), 0.0));
+    }
+    return id;
+  };
+  for (int r = 0; r < g.rows; ++r)
+    for (int c = 0; c < g.cols; ++c) {
+      if (!isDrivable(g.state(r, c))) continue;
+      const int c00 = cornerIndex(r, c), c01 = cornerIndex(r, c + 1), c11 = cornerIndex(r + 1, c + 1), c10 = cornerIndex(r + 1, c);
+      mesh.triangles.insert(mesh.triangles.end(), {c00, c01, c11, c00, c11, c10});
+    }
+  return mesh;
+}
+
 void esdfColour(double d, double d_max, unsigned char bgr[3]) {
   if (!(d > 0.0)) {
     bgr[0] = bgr[1] = bgr[2] = 40;

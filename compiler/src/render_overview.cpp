@@ -17,8 +17,6 @@ namespace {
 cv::Point px(const Eigen::Vector2d& p) { return cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))); }
 cv::Scalar bgr(const unsigned char c[3]) { return cv::Scalar(c[0], c[1], c[2]); }
 
-bool drivable(CellState s) { return s == CellState::kSafe || s == CellState::kInterline; }
-
 }  // namespace
 
 Eigen::Vector2d OverviewLayout::project(const Vec3& w) const {
@@ -79,7 +77,7 @@ Status renderOverview(const Map& map, const TrajectoryFile* traj, const std::str
     const PlaneGrid& g = p.grid;
     for (int r = 0; r < g.rows; ++r)
       for (int c = 0; c < g.cols; ++c) {
-        if (!drivable(g.state(r, c))) continue;
+        if (!isDrivable(g.state(r, c))) continue;
         Quad q;
         q.plane = static_cast<int>(pi);
         const Vec2 o = g.origin_m + g.resolution_m * Vec2(c, r);

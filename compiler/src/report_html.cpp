@@ -30,31 +30,13 @@ nlohmann::json sceneData(const ReportInputs& in) {
   // cell), coloured by kind.
   nlohmann::json planes = nlohmann::json::array();
   for (const Plane& p : map.planes) {
+    const CellMesh mesh = drivableMesh(p);
+    if (mesh.triangles.empty()) continue;
     unsigned char c[3];
     kindColour(p.kind, c);
-    const PlaneGrid& g = p.grid;
-    std::vector<int> corner(static_cast<std::size_t>((g.rows + 1) * (g.cols + 1)), -1);
     std::vector<double> pos;
-    std::vector<int> index;
-    auto cornerIndex = [&](int r, int k) {
-      int& id = corner[static_cast<std::size_t>(r * (g.cols + 1) + k)];
-      if (id < 0) {
-        const Vec2 xy = g.origin_m + g.resolution_m * Vec2(k, r);
-        const Vec3 w = p.world_from_plane * Vec3(xy.x(), xy.y(), 0.0);
-        id = static_cast<int>(pos.size() / 3);
-        pos.insert(pos.end(), {r3(w.x()), r3(w.y()), r3(w.z())});
-      }
-      return id;
-    };
-    for (int r = 0; r < g.rows; ++r)
-      for (int k = 0; k < g.cols; ++k) {
-        const CellState s = g.state(r, k);
-        if (s != CellState::kSafe && s != CellState::kInterline) continue;
-        const int c00 = cornerIndex(r, k), c01 = cornerIndex(r, k + 1), c11 = cornerIndex(r + 1, k + 1), c10 = cornerIndex(r + 1, k);
-        index.insert(index.end(), {c00, c01, c11, c00, c11, c10});
-      }
-    if (index.empty()) continue;
-    planes.push_back({{"colour", {c[2], c[1], c[0]}}, {"position", pos}, {"index", index}});
+    for (const Vec3& w : mesh.vertices) pos.insert(pos.end(), {r3(w.x()), r3(w.y()), r3(w.z())});
+    planes.push_back({{"colour", {c[2], c[1], c[0]}}, {"position", pos}, {"index", mesh.triangles}});
   }
   d["planes"] = planes;
   std::vector<double> pos;

@@ -34,6 +34,8 @@ struct MsProblem::NodeEval {
   double theta, omega, v, a;
   double arc_delta;  // s at the segment's end minus s at its start
   Vec13 d_theta, d_omega, d_v, d_a;
+  Vec2 q;                                 // the integrand ṡ (cos, sin)(θ − Δθ) at this node
+  Eigen::Matrix<double, 2, 13> d_q;
   Vec2 integral;                          // ∫ from the segment start to this node (even nodes)
   Eigen::Matrix<double, 2, 13> d_integral;
 };
@@ -95,13 +97,12 @@ MsProblem::MsProblem(const Map& map, MsProblemSpec spec, const RobotLimits& limi
     const Plane& pl = map_.planes.at(static_cast<std::size_t>(plane));
     for (int j = 0; j < spec_.segments_per_part[p]; ++j, ++k) {
       Segment s;
-      s.part = static_cast<int>(p);
       s.plane = plane;
       s.yaw_offset = planeYawOffset(pl.world_from_plane);
       s.inclination = pl.inclination_rad;
       s.stair = pl.kind == PlaneKind::kStair;
       if (k == 0) s.start.c = spec_.start_xy;
-      else if (j == 0) s.start = switchRef(static_cast<int>(p) - 1, plane), s.esdf_at_start = true;
+      else if (j == 0) s.start = switchRef(static_cast<int>(p) - 1, plane), s.starts_part = true;
       else s.start = freeRef(k);
       if (k == M - 1) s.end.c = spec_.goal_xy;
       else if (j + 1 == spec_.segments_per_part[p]) s.end = switchRef(static_cast<int>(p), plane);
@@ -124,11 +125,11 @@ MsProblem::MsProblem(const Map& map, MsProblemSpec spec, const RobotLimits& limi
     rows_.push_back({RowKind::kShooting, seg, N, 0, 0, all});
     rows_.push_back({RowKind::kShooting, seg, N, 1, 0, all});
     rows_.push_back({RowKind::kArcLength, seg, N, 0, 0, 13});
-    if (s.esdf_at_start) rows_.push_back({RowKind::kEsdf, seg, 0, 0, 0, with_start});
+    if (s.starts_part) rows_.push_back({RowKind::kEsdf, seg, 0, 0, 0, with_start});
     for (int i = 2; i <= N; i += 2) rows_.push_back({RowKind::kEsdf, seg, i, 0, 0, with_start});
     // Node 0 repeats the previous segment's last node, except where a plane's part begins:
     // there the new plane's limits apply too (the switch point obeys both planes).
-    for (int i = s.esdf_at_start ? 0 : 1; i <= N; ++i) {
+    for (int i = s.starts_part ? 0 : 1; i <= N; ++i) {
       if (i % config_.dynamics_node_stride != 0 && i != N) continue;
       for (int c = 0; c < 4; ++c) rows_.push_back({RowKind::kCoupling, seg, i, c, 0, 13});
       rows_.push_back({RowKind::kAccel, seg, i, 0, 0, 13});
@@ -202,13 +203,7 @@ Vec2 MsProblem::evalPos(const PosRef& ref, const double* x) const {
   return p;
 }
 
-Vec2 MsProblem::segmentStart(const double* x, int k) const { return evalPos(segments_[static_cast<std::size_t>(k)].start, x); }
 Vec2 MsProblem::segmentEnd(const double* x, int k) const { return evalPos(segments_[static_cast<std::size_t>(k)].end, x); }
-
-Vec3 MsProblem::crossingWorld(const double* x, int sw) const {
-  const Connection& c = map_.connections[static_cast<std::size_t>(spec_.connections[static_cast<std::size_t>(sw)])];
-  return c.endpoint0 + x[etaVar(sw)] * (c.endpoint1 - c.endpoint0);
-}
 
 void MsProblem::evalSegment(const double* x, int k, std::vector<NodeEval>* nodes) const {
   const int N = config_.simpson_intervals;
@@ -223,8 +218,6 @@ void MsProblem::evalSegment(const double* x, int k, std::vector<NodeEval>* nodes
   const Vec6 Ss = scaleData(ds, T), Ps = scaleDataDT(ds, T);
   const double yaw_offset = segments_[static_cast<std::size_t>(k)].yaw_offset;
   nodes->resize(static_cast<std::size_t>(N + 1));
-  std::vector<Vec2> qv(static_cast<std::size_t>(N + 1));
-  std::vector<Eigen::Matrix<double, 2, 13>> dq(static_cast<std::size_t>(N + 1));
   for (int i = 0; i <= N; ++i) {
     NodeEval& n = (*nodes)[static_cast<std::size_t>(i)];
     n.arc_delta = ds[3] - ds[0];
@@ -236,9 +229,9 @@ void MsProblem::evalSegment(const double* x, int k, std::vector<NodeEval>* nodes
     n.v = scaled(g1, 1, Ss, Ps, diag, T, kArc, &n.d_v);
     n.a = scaled(g2, 2, Ss, Ps, diag, T, kArc, &n.d_a);
     const double phi = n.theta - yaw_offset, c = std::cos(phi), s = std::sin(phi);
-    qv[static_cast<std::size_t>(i)] = n.v * Vec2(c, s);
-    dq[static_cast<std::size_t>(i)].row(0) = c * n.d_v.transpose() - n.v * s * n.d_theta.transpose();
-    dq[static_cast<std::size_t>(i)].row(1) = s * n.d_v.transpose() + n.v * c * n.d_theta.transpose();
+    n.q = n.v * Vec2(c, s);
+    n.d_q.row(0) = c * n.d_v.transpose() - n.v * s * n.d_theta.transpose();
+    n.d_q.row(1) = s * n.d_v.transpose() + n.v * c * n.d_theta.transpose();
   }
   // Cumulative composite Simpson at the even nodes.
   Vec2 sum = Vec2::Zero();
@@ -247,10 +240,10 @@ void MsProblem::evalSegment(const double* x, int k, std::vector<NodeEval>* nodes
   (*nodes)[0].integral.setZero();
   (*nodes)[0].d_integral.setZero();
   for (int i = 2; i <= N; i += 2) {
-    const std::size_t a = static_cast<std::size_t>(i - 2), b = a + 1, c = a + 2;
-    sum += qv[a] + 4.0 * qv[b] + qv[c];
-    dsum += dq[a] + 4.0 * dq[b] + dq[c];
-    NodeEval& n = (*nodes)[c];
+    const NodeEval &na = (*nodes)[static_cast<std::size_t>(i - 2)], &nb = (*nodes)[static_cast<std::size_t>(i - 1)];
+    NodeEval& n = (*nodes)[static_cast<std::size_t>(i)];
+    sum += na.q + 4.0 * nb.q + n.q;
+    dsum += na.d_q + 4.0 * nb.d_q + n.d_q;
     n.integral = h * sum;
     n.d_integral = h * dsum;
     n.d_integral.col(kT) += dh * sum;
@@ -350,7 +343,7 @@ void MsProblem::evalRow(const Row& row, const NodeEval& n, const Vec2& start, co
 
 void MsProblem::constraints(const double* x, double* g, double* jac) const {
   std::vector<NodeEval> nodes;
-  std::vector<double> grad(32);
+  double grad[32];
   for (int k = 0; k < numSegments(); ++k) {
     const Segment& s = segments_[static_cast<std::size_t>(k)];
     evalSegment(x, k, &nodes);
@@ -358,9 +351,9 @@ void MsProblem::constraints(const double* x, double* g, double* jac) const {
     for (int r = s.row_begin; r < s.row_end; ++r) {
       const Row& row = rows_[static_cast<std::size_t>(r)];
       double value = 0.0;
-      evalRow(row, nodes[static_cast<std::size_t>(row.node)], start, end, &value, grad.data(), nullptr);
+      evalRow(row, nodes[static_cast<std::size_t>(row.node)], start, end, &value, grad, nullptr);
       if (g) g[r] = value;
-      if (jac) std::copy(grad.data(), grad.data() + row.nlocal, jac + row.jac_begin);
+      if (jac) std::copy(grad, grad + row.nlocal, jac + row.jac_begin);
     }
   }
 }

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <sstream>
 
 #include "ipopt_solve.hpp"
@@ -41,6 +39,92 @@ struct Polyline {
 Vec2 toPlane(const Plane& p, const Vec3& world) { return (p.world_from_plane.inverse() * world).head<2>(); }
 
 double unwrapNear(double angle, double reference) { return reference + std::remainder(angle - reference, 2.0 * M_PI); }
+
+/// A knot of the initial guess: position in its plane's frame, θ, arc length s, speed v.
+struct Knot {
+  Vec2 xy;
+  double theta, s, v;
+};
+
+/// The initial guess along the searched path: knots at equal arc length in each part, headings
+/// along the path, a nominal speed under the plane's slope limit. Sets spec->goal_theta to the
+/// goal yaw unwrapped next to the path's last heading.
+std::vector<Knot> guessKnots(const Map& map, const std::vector<int>& planes, const std::vector<Polyline>& lines,
+                             const std::vector<int>& segments_per_part, const PlannerConfig& config, double goal_yaw,
+                             MsProblemSpec* spec) {
+  const OptimizerConfig& oc = config.optimizer;
+  const RobotLimits& rl = config.robot;
+  std::vector<Knot> knots;
+  for (std::size_t p = 0; p < planes.size(); ++p) {
+    const Plane& pl = map.planes[static_cast<std::size_t>(planes[p])];
+    const double yaw_offset = planeYawOffset(pl.world_from_plane);
+    const double ratio = std::min(slopeRatio(rl.rising_speed_ratio_at_30deg, rl.min_speed_ratio, pl.inclination_rad),
+                                  slopeRatio(rl.declining_speed_ratio_at_30deg, rl.min_speed_ratio, pl.inclination_rad));
+    const double v_nom = oc.nominal_speed_fraction * rl.v_max_mps * std::sqrt(ratio);
+    const Polyline& line = lines[p];
+    const int m = segments_per_part[p];
+    const double L = line.length(), delta = std::min(0.5, 0.25 * L);
+    Vec2 previous = line.points.front();  // the part's first knot, in this plane's frame
+    for (int j = (p == 0 ? 0 : 1); j <= m; ++j) {
+      const double s = L * j / m;
+      const Vec2 dir = line.at(s + delta) - line.at(s - delta);
+      Knot k;
+      k.xy = line.at(s);
+      k.theta = dir.norm() > 1e-9 ? std::atan2(dir.y(), dir.x()) + yaw_offset : (knots.empty() ? spec->start_theta : knots.back().theta);
+      k.v = v_nom;
+      k.s = knots.empty() ? 0.0 : knots.back().s + (k.xy - previous).norm();
+      previous = k.xy;
+      knots.push_back(k);
+    }
+  }
+  knots.front().theta = spec->start_theta;
+  knots.front().v = spec->start_v;
+  for (std::size_t k = 1; k < knots.size(); ++k) knots[k].theta = unwrapNear(knots[k].theta, knots[k - 1].theta);
+  const Plane& last = map.planes[static_cast<std::size_t>(planes.back())];
+  spec->goal_theta = unwrapNear(headingInPlane(last.world_from_plane, goal_yaw) + planeYawOffset(last.world_from_plane),
+                                knots.size() > 1 ? knots[knots.size() - 2].theta : spec->start_theta);
+  knots.back().theta = spec->goal_theta;
+  knots.back().v = 0.0;
+  return knots;
+}
+
+/// The NLP's starting point from the knots: durations from length and turning (longer for the
+/// first and last segment, which speed up and slow down), yaw rates from neighbouring knots.
+std::vector<double> initialGuess(const MsProblem& problem, const std::vector<Knot>& knots, const std::vector<double>& eta0,
+                                 const PlannerConfig& config) {
+  const OptimizerConfig& oc = config.optimizer;
+  const RobotLimits& rl = config.robot;
+  const MsProblemSpec& spec = problem.spec();
+  std::vector<double> x0(static_cast<std::size_t>(problem.numVariables()), 0.0);
+  std::vector<double> T(static_cast<std::size_t>(problem.numSegments()));
+  for (int k = 0; k < problem.numSegments(); ++k) {
+    const Knot& a = knots[static_cast<std::size_t>(k)];
+    const Knot& b = knots[static_cast<std::size_t>(k + 1)];
+    const double v_nom = std::max(b.v, a.v) > 0 ? std::max(a.v, b.v) : 0.5 * rl.v_max_mps;
+    double t = (b.s - a.s) / v_nom + std::abs(b.theta - a.theta) / (0.5 * rl.omega_max_radps);
+    if (k == 0 || k + 1 == problem.numSegments()) t += (b.s - a.s) / v_nom;  // speeding up, slowing down
+    T[static_cast<std::size_t>(k)] = std::clamp(t, oc.min_segment_duration_s * 2, oc.max_segment_duration_s / 2);
+    x0[static_cast<std::size_t>(problem.durationVar(k))] = T[static_cast<std::size_t>(k)];
+  }
+  for (int k = 0; k < problem.numKnots(); ++k) {
+    const Knot& kn = knots[static_cast<std::size_t>(k)];
+    x0[static_cast<std::size_t>(problem.knotVar(k, 0))] = kn.theta;
+    x0[static_cast<std::size_t>(problem.knotVar(k, 3))] = kn.s;
+    x0[static_cast<std::size_t>(problem.knotVar(k, 4))] = kn.v;
+    if (k > 0 && k + 1 < problem.numKnots()) {
+      const double dt = T[static_cast<std::size_t>(k - 1)] + T[static_cast<std::size_t>(k)];
+      x0[static_cast<std::size_t>(problem.knotVar(k, 1))] = (knots[static_cast<std::size_t>(k + 1)].theta - knots[static_cast<std::size_t>(k - 1)].theta) / dt;
+    }
+    if (problem.positionVar(k) >= 0) {
+      x0[static_cast<std::size_t>(problem.positionVar(k))] = kn.xy.x();
+      x0[static_cast<std::size_t>(problem.positionVar(k)) + 1] = kn.xy.y();
+    }
+  }
+  x0[static_cast<std::size_t>(problem.knotVar(0, 1))] = spec.start_omega;
+  for (std::size_t sw = 0; sw < eta0.size(); ++sw) x0[static_cast<std::size_t>(problem.etaVar(static_cast<int>(sw)))] = eta0[sw];
+
+  return x0;
+}
 
 }  // namespace
 
@@ -171,84 +255,18 @@ PlanResult Planner::plan(const Query& q) const {
     spec.segments_per_part.push_back(std::max(oc.min_segments_per_plane, n));
   }
   const Plane& first = map_.planes[static_cast<std::size_t>(start.plane)];
-  const Plane& last = map_.planes[static_cast<std::size_t>(goal.plane)];
   spec.start_xy = start.plane_xy;
   spec.goal_xy = goal.plane_xy;
   spec.start_theta = headingInPlane(first.world_from_plane, q.start.yaw_rad) + planeYawOffset(first.world_from_plane);
   spec.start_omega = q.start_omega_radps;
   spec.start_v = q.start_v_mps;
 
-  // Initial guess along the searched path: knots at equal arc length, headings along it, a
-  // nominal speed, durations from length and turning.
-  struct Knot {
-    Vec2 xy;
-    double theta, s, v;
-    int part;
-  };
-  std::vector<Knot> knots;
-  for (std::size_t p = 0; p < parts; ++p) {
-    const Plane& pl = map_.planes[static_cast<std::size_t>(sr.planes[p])];
-    const double yaw_offset = planeYawOffset(pl.world_from_plane);
-    const double ratio = std::min(slopeRatio(rl.rising_speed_ratio_at_30deg, rl.min_speed_ratio, pl.inclination_rad),
-                                  slopeRatio(rl.declining_speed_ratio_at_30deg, rl.min_speed_ratio, pl.inclination_rad));
-    const double v_nom = oc.nominal_speed_fraction * rl.v_max_mps * std::sqrt(ratio);
-    const Polyline& line = lines[p];
-    const int m = spec.segments_per_part[p];
-    const double L = line.length(), delta = std::min(0.5, 0.25 * L);
-    Vec2 previous = line.points.front();  // the part's first knot, in this plane's frame
-    for (int j = (p == 0 ? 0 : 1); j <= m; ++j) {
-      const double s = L * j / m;
-      const Vec2 dir = line.at(s + delta) - line.at(s - delta);
-      Knot k;
-      k.xy = line.at(s);
-      k.theta = dir.norm() > 1e-9 ? std::atan2(dir.y(), dir.x()) + yaw_offset : (knots.empty() ? spec.start_theta : knots.back().theta);
-      k.v = v_nom;
-      k.part = static_cast<int>(p);
-      k.s = knots.empty() ? 0.0 : knots.back().s + (k.xy - previous).norm();
-      previous = k.xy;
-      knots.push_back(k);
-    }
-  }
-  knots.front().theta = spec.start_theta;
-  knots.front().v = spec.start_v;
-  for (std::size_t k = 1; k < knots.size(); ++k) knots[k].theta = unwrapNear(knots[k].theta, knots[k - 1].theta);
-  spec.goal_theta = unwrapNear(headingInPlane(last.world_from_plane, q.goal.yaw_rad) + planeYawOffset(last.world_from_plane),
-                               knots.size() > 1 ? knots[knots.size() - 2].theta : spec.start_theta);
-  knots.back().theta = spec.goal_theta;
-  knots.back().v = 0.0;
-
+  const std::vector<Knot> knots = guessKnots(map_, sr.planes, lines, spec.segments_per_part, config_, q.goal.yaw_rad, &spec);
   MsProblem problem(map_, spec, rl, oc);
   result.segments = problem.numSegments();
   result.variables = problem.numVariables();
   result.constraints = problem.numConstraints();
-  std::vector<double> x0(static_cast<std::size_t>(problem.numVariables()), 0.0);
-  std::vector<double> T(static_cast<std::size_t>(problem.numSegments()));
-  for (int k = 0; k < problem.numSegments(); ++k) {
-    const Knot& a = knots[static_cast<std::size_t>(k)];
-    const Knot& b = knots[static_cast<std::size_t>(k + 1)];
-    const double v_nom = std::max(b.v, a.v) > 0 ? std::max(a.v, b.v) : 0.5 * rl.v_max_mps;
-    double t = (b.s - a.s) / v_nom + std::abs(b.theta - a.theta) / (0.5 * rl.omega_max_radps);
-    if (k == 0 || k + 1 == problem.numSegments()) t += (b.s - a.s) / v_nom;  // speeding up, slowing down
-    T[static_cast<std::size_t>(k)] = std::clamp(t, oc.min_segment_duration_s * 2, oc.max_segment_duration_s / 2);
-    x0[static_cast<std::size_t>(problem.durationVar(k))] = T[static_cast<std::size_t>(k)];
-  }
-  for (int k = 0; k < problem.numKnots(); ++k) {
-    const Knot& kn = knots[static_cast<std::size_t>(k)];
-    x0[static_cast<std::size_t>(problem.knotVar(k, 0))] = kn.theta;
-    x0[static_cast<std::size_t>(problem.knotVar(k, 3))] = kn.s;
-    x0[static_cast<std::size_t>(problem.knotVar(k, 4))] = kn.v;
-    if (k > 0 && k + 1 < problem.numKnots()) {
-      const double dt = T[static_cast<std::size_t>(k - 1)] + T[static_cast<std::size_t>(k)];
-      x0[static_cast<std::size_t>(problem.knotVar(k, 1))] = (knots[static_cast<std::size_t>(k + 1)].theta - knots[static_cast<std::size_t>(k - 1)].theta) / dt;
-    }
-    if (problem.positionVar(k) >= 0) {
-      x0[static_cast<std::size_t>(problem.positionVar(k))] = kn.xy.x();
-      x0[static_cast<std::size_t>(problem.positionVar(k)) + 1] = kn.xy.y();
-    }
-  }
-  x0[static_cast<std::size_t>(problem.knotVar(0, 1))] = spec.start_omega;
-  for (std::size_t sw = 0; sw < eta0.size(); ++sw) x0[static_cast<std::size_t>(problem.etaVar(static_cast<int>(sw)))] = eta0[sw];
-
+  const std::vector<double> x0 = initialGuess(problem, knots, eta0, config_);
   const IpoptOutcome outcome = solveWithIpopt(problem, x0, oc, q.deadline);
   result.timings.optimize_ms = msSince(t0);
   result.iterations = outcome.iterations;
@@ -257,20 +275,6 @@ PlanResult Planner::plan(const Query& q) const {
   for (int r = 0; r < problem.numConstraints(); ++r)
     if (problem.rowKind(r) == MsProblem::RowKind::kShooting)
       result.equality_error_m = std::max(result.equality_error_m, std::abs(g[static_cast<std::size_t>(r)]));
-  if (std::getenv("PLANEMAP_DEBUG_NLP")) {
-    std::vector<double> xl(x0.size()), xu(x0.size()), gl(g.size()), gu(g.size());
-    problem.bounds(xl.data(), xu.data(), gl.data(), gu.data());
-    for (int r = 0; r < problem.numConstraints(); ++r) {
-      const double v = g[static_cast<std::size_t>(r)];
-      if (v < gl[static_cast<std::size_t>(r)] - 1e-3 || v > gu[static_cast<std::size_t>(r)] + 1e-3)
-        std::fprintf(stderr, "row %d kind %d seg %d value %g bounds [%g, %g]\n", r, static_cast<int>(problem.rowKind(r)),
-                     problem.rowSegment(r), v, gl[static_cast<std::size_t>(r)], gu[static_cast<std::size_t>(r)]);
-    }
-    for (int k = 0; k < problem.numSegments(); ++k)
-      std::fprintf(stderr, "seg %d part %d T %.3f theta %.3f v %.3f s %.3f\n", k, problem.segmentPart(k),
-                   outcome.x[static_cast<std::size_t>(problem.durationVar(k))], outcome.x[static_cast<std::size_t>(problem.knotVar(k, 0))],
-                   outcome.x[static_cast<std::size_t>(problem.knotVar(k, 4))], outcome.x[static_cast<std::size_t>(problem.knotVar(k, 3))]);
-  }
   result.trajectory = problem.trajectory(outcome.x.data());
   result.check = checkTrajectory(result.trajectory, map_, rl, 50.0);
   result.length_m = result.trajectory.length();
@@ -278,12 +282,9 @@ PlanResult Planner::plan(const Query& q) const {
   if (outcome.timed_out) return fail(PlanStatus::kTimedOut, "the deadline passed during the optimisation (" + std::to_string(outcome.iterations) + " Ipopt iterations)");
   if (!outcome.solved) return fail(PlanStatus::kOptimizationFailed, "trajectory optimisation failed: " + outcome.message);
   std::ostringstream msg;
-  msg << "planned over " << parts << (parts == 1 ? " plane" : " planes") << "; worst sampled constraint use "
-      << (1.0 + result.check.worstViolation()) * 100.0 << "% (" << result.check.worstName() << ")";
-  if (result.check.worstViolation() == 0.0) {
-    msg.str("");
-    msg << "planned over " << parts << (parts == 1 ? " plane" : " planes") << "; every constraint holds at 50 Hz";
-  }
+  msg << "planned over " << parts << (parts == 1 ? " plane" : " planes") << "; ";
+  if (result.check.worstViolation() == 0.0) msg << "every constraint holds at 50 Hz";
+  else msg << "worst sampled constraint use " << (1.0 + result.check.worstViolation()) * 100.0 << "% (" << result.check.worstName() << ")";
   result.status = PlanStatus::kOk;
   result.message = msg.str();
   return result;

@@ -27,8 +27,7 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const Map& map, co
   for (int i = 0; i <= n; ++i) {
     const State s = trajectory.sample(trajectory.duration() * i / n);
     const Plane& p = map.planes[static_cast<std::size_t>(s.plane)];
-    const double motion = s.v >= 0.0 ? s.heading_in_plane : s.heading_in_plane + M_PI;
-    const double V = speedLimit(limits, p.inclination_rad, motion);
+    const double V = speedLimitForMotion(limits, p.inclination_rad, s.heading_in_plane, s.v);
     out.max_speed_ratio = std::max(out.max_speed_ratio, std::abs(s.v) / V);
     out.max_coupling_ratio = std::max(out.max_coupling_ratio, std::abs(s.omega) / limits.omega_max_radps + std::abs(s.v) / V);
     out.max_accel_ratio = std::max(out.max_accel_ratio, std::abs(s.accel) / limits.accel_max_mps2);

@@ -63,7 +63,7 @@ Status writeTrajectory(const rt::PlanResult& plan, const planemap::Map& map, con
   for (int i = 0; i <= n; ++i) {
     const rt::State s = traj.sample(std::min(traj.duration(), i / rate_hz));
     const planemap::Plane& pl = map.planes[static_cast<std::size_t>(s.plane)];
-    const double v_limit = rt::speedLimit(limits, pl.inclination_rad, s.v >= 0 ? s.heading_in_plane : s.heading_in_plane + M_PI);
+    const double v_limit = rt::speedLimitForMotion(limits, pl.inclination_rad, s.heading_in_plane, s.v);
     const double omega_limit = limits.omega_max_radps * std::max(0.0, 1.0 - std::abs(s.v) / v_limit);
     if (json) {
       samples.push_back({{"t", s.t}, {"plane", s.plane}, {"x", s.position.x()}, {"y", s.position.y()},

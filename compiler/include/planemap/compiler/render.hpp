@@ -40,6 +40,17 @@ void stateColour(CellState s, unsigned char bgr[3]);
 Status renderPlaneImages(const Map& map, const std::string& dir, const RenderConfig& config,
                          std::vector<std::string>* written);
 
+/// The cells a robot drives on: Safe and Interline.
+inline bool isDrivable(CellState s) { return s == CellState::kSafe || s == CellState::kInterline; }
+
+/// A plane's drivable cells as a triangle mesh in world coordinates: cell corners shared, two
+/// triangles (three indices each) per cell.
+struct CellMesh {
+  Vec3List vertices;
+  std::vector<int> triangles;
+};
+CellMesh drivableMesh(const Plane& plane);
+
 /// BGR colour of a plane kind (overview and planes.ply).
 void kindColour(PlaneKind kind, unsigned char bgr[3]);
 /// BGR colour of a speed between 0 and v_max (trajectory in the overview and trajectory.ply).

@@ -66,17 +66,11 @@ class MsProblem {
   int positionVar(int knot) const { return knot_pos_var_[static_cast<std::size_t>(knot)]; }
   int etaVar(int sw) const { return eta_base_ + sw; }
   int numKnots() const { return num_knots_; }
-  /// Part (index into spec.planes) of segment k.
-  int segmentPart(int segment) const { return segments_[static_cast<std::size_t>(segment)].part; }
-  /// Position of the start and the end of segment k in its plane's frame, for the given x.
-  Vec2 segmentStart(const double* x, int segment) const;
+  /// Position of the end of segment k in its plane's frame, for the given x.
   Vec2 segmentEnd(const double* x, int segment) const;
-  /// The crossing point of switch i in world coordinates.
-  Vec3 crossingWorld(const double* x, int sw) const;
   /// Kind of each constraint row, for reporting.
   enum class RowKind : unsigned char { kShooting, kEsdf, kCoupling, kAccel, kStair, kArcLength };
   RowKind rowKind(int row) const { return rows_[static_cast<std::size_t>(row)].kind; }
-  int rowSegment(int row) const { return rows_[static_cast<std::size_t>(row)].segment; }
 
   Trajectory trajectory(const double* x) const;
   const MsProblemSpec& spec() const { return spec_; }
@@ -89,13 +83,12 @@ class MsProblem {
     int nvar = 0;
   };
   struct Segment {
-    int part = 0;
     int plane = 0;
     double yaw_offset = 0.0;
     double inclination = 0.0;
     bool stair = false;
     PosRef start, end;
-    bool esdf_at_start = false;  // first segment after a plane switch: its node 0 is constrained too
+    bool starts_part = false;  // first segment after a plane switch: its node 0 is constrained too
     std::vector<int> local;  // global indices: 13 dynamics vars, then start vars, then end vars
     int row_begin = 0, row_end = 0;  // its constraint rows
     int hess_begin = 0;              // its Hessian block

@@ -1,6 +1,8 @@
 #pragma once
 // The slope-dependent speed limit of the paper's Eq. vmax: two half-ellipses over the heading
 // in the plane frame, whose x axis is the ascent direction.
+#include <cmath>
+
 #include "planemap/runtime/planner_config.hpp"
 
 namespace planemap::runtime {
@@ -14,5 +16,11 @@ double slopeRatio(double ratio_at_30deg, double min_ratio, double inclination_ra
 /// r_declining elsewhere. C¹ in the heading; `d_heading` (optional) receives dV/dheading.
 double speedLimit(const RobotLimits& limits, double inclination_rad, double motion_heading_rad,
                   double* d_heading = nullptr);
+
+/// The speed limit in force for a robot heading `heading_in_plane_rad` and driving at v: the
+/// direction of motion is the heading, or its opposite when reversing (v < 0).
+inline double speedLimitForMotion(const RobotLimits& limits, double inclination_rad, double heading_in_plane_rad, double v) {
+  return speedLimit(limits, inclination_rad, v >= 0.0 ? heading_in_plane_rad : heading_in_plane_rad + M_PI);
+}
 
 }  // namespace planemap::runtime
