@@ -18,6 +18,7 @@ planemap_add_library(compiler SHARED SOURCES
   src/region_growing.cpp
   src/plane_fit.cpp
   src/classify_planes.cpp
+  src/stair_flights.cpp
   src/boundary.cpp
   src/connect.cpp
   src/obstacle_points.cpp

@@ -38,16 +38,17 @@ double lineDistance(const Vec3& x, const Vec3& a, const Vec3& b) {
 }  // namespace
 
 TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundTruth& truth, const Map& map,
-                               bool skip_stairs) {
+                               const TruthTolerances& tolerances) {
+  constexpr double kAreaFraction = 0.15, kLineM = 0.10;  // issue 3's thresholds
   TruthComparison out;
   std::ostringstream rep;
   bool stair_context = false;  // set while checking something that involves a stair
-  auto fail = [&](const std::string& s) {
-    if (skip_stairs && stair_context) {
-      rep << "known gap (not failed): " << s << "\n";
-      return;
-    }
-    out.failures.push_back(scene.name + ": " + s);
+  auto fail = [&](const std::string& s) { out.failures.push_back(scene.name + ": " + s); };
+  // A criterion met only within the loosened stair tolerance: a known gap, not a failure.
+  auto judge = [&](double error, double strict, double loose, const std::string& s) {
+    if (error <= strict) return;
+    if (stair_context && error <= loose) rep << "known gap (within the loosened tolerance): " << s << "\n";
+    else fail(s);
   };
   out.match.assign(truth.planes.size(), -1);
   std::vector<bool> used(map.planes.size(), false);
@@ -88,9 +89,8 @@ TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundT
     if (std::string(toString(p.kind)) != tp.kind) fail("'" + tp.name + "' found as " + toString(p.kind) + ", truth " + tp.kind);
     if (ang > 3.0) fail("'" + tp.name + "' normal off by " + std::to_string(ang) + " deg");
     if (off > 0.05) fail("'" + tp.name + "' offset off by " + std::to_string(off) + " m");
-    if (std::abs(area - tp.area_m2) > 0.15 * tp.area_m2) {
-      fail("'" + tp.name + "' Safe area " + std::to_string(area) + " m^2, truth " + std::to_string(tp.area_m2));
-    }
+    judge(std::abs(area - tp.area_m2) / tp.area_m2, kAreaFraction, tolerances.stair_area_fraction,
+          "'" + tp.name + "' Safe area " + std::to_string(area) + " m^2, truth " + std::to_string(tp.area_m2));
     if (tp.kind == "stair") {
       const double asc = std::acos(std::clamp(p.world_from_plane.linear().col(0).dot(tp.ascent), -1.0, 1.0)) / kDeg;
       if (asc > 5.0) fail("'" + tp.name + "' ascent off by " + std::to_string(asc) + " deg");
@@ -115,16 +115,17 @@ TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundT
       continue;
     }
     truth_pairs.insert({std::min(a, b), std::max(a, b)});
-    bool found = false;
+    double best_line = 1e300;
     for (const Connection& c : map.connections) {
       if (std::min(c.plane_a, c.plane_b) != std::min(a, b) || std::max(c.plane_a, c.plane_b) != std::max(a, b)) continue;
       const double d0 = lineDistance(c.endpoint0, tc.endpoint0, tc.endpoint1);
       const double d1 = lineDistance(c.endpoint1, tc.endpoint0, tc.endpoint1);
       rep << "connection " << name << ": endpoints " << d0 << " m and " << d1 << " m off the truth line, length "
           << (c.endpoint1 - c.endpoint0).norm() << " m (truth " << (tc.endpoint1 - tc.endpoint0).norm() << ")\n";
-      if (d0 <= 0.1 && d1 <= 0.1) found = true;
+      best_line = std::min(best_line, std::max(d0, d1));
     }
-    if (!found) fail("connection " + name + " not found within 10 cm");
+    if (best_line > 1e299) fail("connection " + name + " not found");
+    else judge(best_line, kLineM, tolerances.stair_line_m, "connection " + name + " " + std::to_string(best_line) + " m off its truth line");
   }
   // The graph joins exactly the plane pairs the truth joins.
   std::set<std::pair<int, int>> graph_pairs;

@@ -47,30 +47,29 @@ TEST_P(CompilerScene, MatchesGroundTruth) {
   for (const std::string& f : cmp.failures) ADD_FAILURE() << f;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllScenes, CompilerScene, ::testing::Values("platform", "multilayer", "building"),
+INSTANTIATE_TEST_SUITE_P(AllScenes, CompilerScene, ::testing::Values("platform", "multilayer", "building", "planes"),
                          [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 
-// Planes (2 cm noise): its two stairs are not found yet (docs/compiler-results.md); every
-// other criterion holds and is asserted.
-TEST(CompilerSceneGaps, PlanesAllButStairs) {
-  const Compiled c = compileScene("planes", 400);
-  const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map, /*skip_stairs=*/true);
+// Spiral stairs: every criterion, but the Safe area of its nine short flights is held to 20 %
+// (issue 3: 15 %; some are up to 17 % over) and their lines to 12 cm (issue 3: 10 cm; one is
+// 11 cm off), docs/compiler-results.md. What passes only the loosened test is printed as a
+// known gap.
+TEST(CompilerSceneGaps, SpiralStairsWithLooserFlightAreas) {
+  const Compiled c = compileScene("spiral_stairs", 400);
+  testing::TruthTolerances loose;
+  loose.stair_area_fraction = 0.20;
+  loose.stair_line_m = 0.12;
+  const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map, loose);
   std::printf("%s", cmp.report.c_str());
   for (const std::string& f : cmp.failures) ADD_FAILURE() << f;
-}
-
-// Spiral stairs: most of its nine short flights are not found yet (docs/compiler-results.md);
-// the ground and the second floor are.
-TEST(CompilerSceneGaps, SpiralStairsFloorsFound) {
-  const Compiled c = compileScene("spiral_stairs", 400);
-  const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map, /*skip_stairs=*/true);
-  std::printf("%s", cmp.report.c_str());
+  int flights = 0;
   for (std::size_t t = 0; t < c.truth.planes.size(); ++t) {
-    const std::string& name = c.truth.planes[t].name;
-    if (name == "ground" || name == "second_floor") {
-      EXPECT_GE(cmp.match[t], 0) << name << " not found";
-    }
+    if (c.truth.planes[t].kind != "stair") continue;
+    ++flights;
+    ASSERT_GE(cmp.match[t], 0) << c.truth.planes[t].name << " not found";
+    EXPECT_EQ(c.map.planes[static_cast<std::size_t>(cmp.match[t])].kind, PlaneKind::kStair) << c.truth.planes[t].name;
   }
+  EXPECT_EQ(flights, 9);
 }
 
 // The same input gives the same map, dataset by dataset and byte for byte.

@@ -76,35 +76,20 @@ void checkPlan(const Map& map, const Query& q, const PlanResult& r, const Planne
   EXPECT_EQ(switches + 1, static_cast<int>(r.planes.size())) << what;
 }
 
-struct Case {
-  const char* scene;
-  const char* reason;  // non-null: a known gap of the compiler, planned but not asserted
-};
-
-// Known compiler gaps (docs/compiler-results.md): planes' stair_b and most spiral flights are
-// not found.
-const Case kCases[] = {{"multilayer", nullptr},
-                       {"platform", nullptr},
-                       {"building", nullptr},
-                       {"planes", "stair_b is not found (issue 3)"},
-                       {"spiral_stairs", "most short flights are not found (issue 3)"}};
+const char* const kScenes[] = {"multilayer", "platform", "building", "planes", "spiral_stairs"};
 
 TEST(RuntimePlan, EveryNamedQueryOfEveryScene) {
   PlannerConfig config;
-  for (const Case& sc : kCases) {
-    const auto& c = compiledScene(sc.scene);
+  for (const char* scene : kScenes) {
+    const auto& c = compiledScene(scene);
     const Planner planner(c.map, config);
     for (const scenes::QuerySpec& qs : c.scene.queries) {
       const Query q = queryOf(qs);
       const PlanResult r = planner.plan(q);
-      const std::string what = std::string(sc.scene) + "/" + qs.name;
+      const std::string what = std::string(scene) + "/" + qs.name;
       std::printf("%-28s %-20s search %6.2f ms  optimise %7.1f ms  %3d it  %5.2f m  %5.2f s  worst %5.1f%% (%s)\n",
                   what.c_str(), toString(r.status), r.timings.search_ms, r.timings.optimize_ms, r.iterations,
                   r.length_m, r.duration_s, 100 * (1 + r.check.worstViolation()), r.check.worstName());
-      if (sc.reason && r.status != PlanStatus::kOk) {
-        std::printf("  known gap: %s (%s)\n", sc.reason, r.message.c_str());
-        continue;
-      }
       checkPlan(c.map, q, r, config, what);
     }
   }

@@ -15,22 +15,24 @@ namespace planemap::compiler {
 namespace {
 
 /// No obstacle point stands on the plane: none from 0.1 m up to the robot's height over it.
-bool nothingStandsOn(const PlaneGeometry& P, const PointList& obstacles, const RobotConfig& robot) {
+bool nothingStandsOn(const PlaneGeometry& P, const ObstaclePoints& obstacles, const RobotConfig& robot) {
   const Isometry3 inv = P.world_from_plane.inverse();
   std::unordered_set<std::int64_t> cells;
   for (const Vec2& p : P.points2d) cells.insert(detail::cellKey(detail::cellIndex(p.x(), 0.2), detail::cellIndex(p.y(), 0.2), 0));
   std::size_t standing = 0;
-  for (const Point3f& o : obstacles) {
-    const Vec3 q = inv * o.cast<double>();
-    if (q.z() < 0.1 || q.z() > robot.height_m) continue;
-    standing += cells.count(detail::cellKey(detail::cellIndex(q.x(), 0.2), detail::cellIndex(q.y(), 0.2), 0)) ? 1 : 0;
+  for (const PointList* list : {&obstacles.loose, &obstacles.edges}) {
+    for (const Point3f& o : *list) {
+      const Vec3 q = inv * o.cast<double>();
+      if (q.z() < 0.1 || q.z() > robot.height_m) continue;
+      standing += cells.count(detail::cellKey(detail::cellIndex(q.x(), 0.2), detail::cellIndex(q.y(), 0.2), 0)) ? 1 : 0;
+    }
   }
   return standing < 10;
 }
 
 }  // namespace
 
-int dropCeilings(std::vector<PlaneGeometry>* planes, std::vector<Connection>* connections, const PointList& obstacles,
+int dropCeilings(std::vector<PlaneGeometry>* planes, std::vector<Connection>* connections, const ObstaclePoints& obstacles,
                  const RobotConfig& robot) {
   const std::size_t n = planes->size();
   std::vector<bool> connected(n, false);

@@ -65,6 +65,8 @@ std::vector<Binding> bindings() {
   PM_REAL("stairs.min_riser_m", stairs.min_riser_m, 0.0, 1.0, "adjacent treads differ in height by at least this [m]");
   PM_REAL("stairs.max_riser_m", stairs.max_riser_m, 0.01, 1.0, "... and by at most this [m]");
   PM_REAL("stairs.max_tread_gap_m", stairs.max_tread_gap_m, 0.01, 2.0, "adjacent treads are at most this far apart horizontally [m]");
+  PM_REAL("stairs.tread_normal_deg", stairs.tread_normal_deg, 0.0, 45.0, "unsegmented points with normals this close to vertical may be tread points [deg]");
+  PM_REAL("stairs.tread_height_tol_m", stairs.tread_height_tol_m, 0.005, 0.5, "points of one tread lie within this of their neighbours' height [m]");
   PM_INT("stairs.min_treads", stairs.min_treads, 2, 1000, "a stair flight has at least this many treads");
   PM_REAL("stairs.min_flight_area_m2", stairs.min_flight_area_m2, 0.0, 1000.0, "a stair flight covers at least this much [m^2]");
   PM_REAL("stairs.min_fill_ratio", stairs.min_fill_ratio, 0.0, 1.0, "... and fills this fraction of its bounding rectangle");
@@ -82,7 +84,9 @@ std::vector<Binding> bindings() {
   PM_REAL("grid.overlap_depth_m", grid.overlap_depth_m, 0.0, 20.0, "Overlap is marked this far past a connection line [m]");
   PM_REAL("grid.line_fill_m", grid.line_fill_m, 0.0, 5.0, "Unknown cells this close to a connection line on the plane's own side become Safe [m]");
   PM_REAL("grid.alpha_m", grid.alpha_m, 0.01, 10.0, "alpha-shape radius for vertical planes' boundaries [m]");
-  PM_REAL("grid.obstacle_floor_m", grid.obstacle_floor_m, -1.0, 1.0, "obstacle points lower than this above a plane are ignored [m]");
+  PM_REAL("grid.obstacle_floor_m", grid.obstacle_floor_m, -1.0, 1.0, "wall boundary points lower than this above a plane are ignored [m]");
+  PM_INT("grid.min_clutter_points", grid.min_clutter_points, 1, 1000, "a cell is Occupied by loose clutter only with at least this many clutter points in it (a lone noise point is not an obstacle)");
+  PM_REAL("grid.bump_height_m", grid.bump_height_m, -1.0, 1.0, "loose clutter points lower than this above a plane are bumps the robot drives over, not obstacles [m]");
   PM_REAL("graph.vertex_step_m", graph.vertex_step_m, 0.005, 1.0, "step when searching a feasible vertex along a line [m]");
 #undef PM_REAL
 #undef PM_INT

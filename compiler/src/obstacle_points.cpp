@@ -24,9 +24,9 @@ using AlphaShape = CGAL::Alpha_shape_2<Triangulation>;
 }  // namespace
 
 Status obstaclePoints(const AnalysedCloud& cloud, const ClassifiedPlanes& planes, const GridConfig& config,
-                      PointList* out) {
-  out->clear();
-  for (int i : planes.clutter) out->push_back(cloud.points[static_cast<std::size_t>(i)]);
+                      ObstaclePoints* out) {
+  *out = ObstaclePoints{};
+  for (int i : planes.clutter) out->loose.push_back(cloud.points[static_cast<std::size_t>(i)]);
   const double step = 0.5 * config.resolution_m;
   for (const PlaneCandidate& p : planes.vertical) {
     const Isometry3 T = makePlaneFrame(p.normal, Vec3::UnitZ(), p.centroid);
@@ -45,11 +45,11 @@ Status obstaclePoints(const AnalysedCloud& cloud, const ClassifiedPlanes& planes
       const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
       for (int k = 0; k <= n; ++k) {
         const Vec2 q = a + (b - a) * (static_cast<double>(k) / n);
-        out->push_back((T * Vec3(q.x(), q.y(), 0.0)).cast<float>());
+        out->edges.push_back((T * Vec3(q.x(), q.y(), 0.0)).cast<float>());
       }
     }
     if (edges == 0) {  // too sparse for the alpha radius: keep every point
-      for (int i : p.indices) out->push_back(cloud.points[static_cast<std::size_t>(i)]);
+      for (int i : p.indices) out->edges.push_back(cloud.points[static_cast<std::size_t>(i)]);
     }
   }
   return Status::Ok();

@@ -82,7 +82,7 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
   timer.finish("connect", std::to_string(map.connections.size()) + " connections");
 
   timer.start();
-  PointList obstacles;
+  ObstaclePoints obstacles;
   s = obstaclePoints(analysed, planes, config.grid, &obstacles);
   if (!s.ok()) return s;
   const int ceilings = dropCeilings(&geometry, &map.connections, obstacles, config.robot);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <unordered_set>
 
 #include "planemap/common/geometry.hpp"
 
@@ -113,6 +114,54 @@ void DisjointSets::unite(int a, int b) {
   a = find(a);
   b = find(b);
   if (a != b) parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+}
+
+void absorbPoints(const AnalysedCloud& cloud, double floor_tol_m, double stair_tol_m, int reach_cells,
+                  int stair_reach_cells, std::vector<PlaneCandidate>* planes, std::vector<int>* points) {
+  if (points->empty() || planes->empty()) return;
+  struct Footprint {
+    Isometry3 inv;
+    std::unordered_set<std::int64_t> cells;
+    double tol;
+  };
+  std::vector<Footprint> prints;
+  for (const PlaneCandidate& p : *planes) {
+    Footprint f{makePlaneFrame(p.normal, Vec3::UnitX(), p.centroid).inverse(), {},
+                p.kind == PlaneKind::kStair ? stair_tol_m : floor_tol_m};
+    const int reach = p.kind == PlaneKind::kStair ? stair_reach_cells : reach_cells;
+    for (int i : p.indices) {
+      const Vec3 q = f.inv * cloud.points[static_cast<std::size_t>(i)].cast<double>();
+      const int cx = cellIndex(q.x(), kAreaCellM), cy = cellIndex(q.y(), kAreaCellM);
+      for (int dx = -reach; dx <= reach; ++dx) {
+        for (int dy = -reach; dy <= reach; ++dy) f.cells.insert(cellKey(cx + dx, cy + dy, 0));
+      }
+    }
+    prints.push_back(std::move(f));
+  }
+  std::vector<int> rest;
+  for (int i : *points) {
+    const Vec3 x = cloud.points[static_cast<std::size_t>(i)].cast<double>();
+    int best = -1;
+    double best_h = 1e300;
+    for (std::size_t k = 0; k < prints.size(); ++k) {
+      const Vec3 q = prints[k].inv * x;
+      const double h = std::abs(q.z());
+      if (h > prints[k].tol || h >= best_h) continue;
+      if (!prints[k].cells.count(cellKey(cellIndex(q.x(), kAreaCellM), cellIndex(q.y(), kAreaCellM), 0))) continue;
+      best = static_cast<int>(k);
+      best_h = h;
+    }
+    if (best < 0) rest.push_back(i);
+    else (*planes)[static_cast<std::size_t>(best)].indices.push_back(i);
+  }
+  for (PlaneCandidate& p : *planes) std::sort(p.indices.begin(), p.indices.end());
+  points->swap(rest);
+}
+
+
+void absorbClutter(const AnalysedCloud& cloud, double floor_tol_m, double stair_tol_m, int reach_cells,
+                   int stair_reach_cells, ClassifiedPlanes* planes) {
+  absorbPoints(cloud, floor_tol_m, stair_tol_m, reach_cells, stair_reach_cells, &planes->traversable, &planes->clutter);
 }
 
 }  // namespace planemap::compiler::detail

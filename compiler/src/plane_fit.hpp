@@ -1,6 +1,7 @@
 #pragma once
 // Internal helpers of the plane stages: least-squares plane fits, projected areas and a
 // voxel hash for adjacency between point sets.
+#include <cmath>
 #include <cstdint>
 #include <unordered_map>
 #include <unordered_set>
@@ -9,6 +10,9 @@
 #include "planemap/compiler/cloud.hpp"
 
 namespace planemap::compiler::detail {
+
+constexpr double kDeg = M_PI / 180.0;  ///< one degree [rad]
+constexpr double kAreaCellM = 0.1;     ///< cell on which the plane stages measure projected areas [m]
 
 /// Fits a plane to the points (PCA): normal (upward), centroid, rms and inclination.
 void fitPlane(const AnalysedCloud& cloud, PlaneCandidate* plane);
@@ -29,6 +33,17 @@ double heightSpan(const AnalysedCloud& cloud, const std::vector<int>& idx);
 /// labels[i] is the label of point i or -1.
 std::vector<std::pair<int, int>> adjacentLabels(const AnalysedCloud& cloud, const std::vector<int>& labels,
                                                 double cell_m);
+
+/// Moves the points that lie on one of the planes into it: points within the plane's
+/// footprint (0.1 m cells) grown by the reach and within the tolerance of the plane, each to
+/// the nearest such plane; stair planes use the stair tolerance and reach. What no plane takes
+/// stays in `points`.
+void absorbPoints(const AnalysedCloud& cloud, double floor_tol_m, double stair_tol_m, int reach_cells,
+                  int stair_reach_cells, std::vector<PlaneCandidate>* planes, std::vector<int>* points);
+
+/// absorbPoints from the clutter into the traversable planes.
+void absorbClutter(const AnalysedCloud& cloud, double floor_tol_m, double stair_tol_m, int reach_cells,
+                   int stair_reach_cells, ClassifiedPlanes* planes);
 
 /// Union-find over n items.
 class DisjointSets {

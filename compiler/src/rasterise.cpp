@@ -1,6 +1,8 @@
 // Stage SetGridmap / SetOverlap / SetOccupied: every plane's state grid in its own frame.
 //   Safe       cells with a point of the plane (small holes closed, OpenCV morphology)
-//   Occupied   cells under an obstacle point between obstacle_floor_m and the robot's height
+//   Occupied   cells under a wall boundary point from obstacle_floor_m, or under at least
+//              min_clutter_points loose clutter points from bump_height_m, up to the robot's
+//              height
 //   Interline  cells on a connection line of the plane (Unknown cells between the line and the
 //              plane's own points, up to line_fill_m, become Safe: a stair's line lies half a
 //              tread before its first riser)
@@ -23,7 +25,7 @@ std::uint8_t u8(CellState s) { return static_cast<std::uint8_t>(s); }
 }  // namespace
 
 Status rasterisePlanes(const std::vector<PlaneGeometry>& planes, const std::vector<Connection>& connections,
-                       const PointList& obstacles, const GridConfig& config, const RobotConfig& robot,
+                       const ObstaclePoints& obstacles, const GridConfig& config, const RobotConfig& robot,
                        std::vector<PlaneGrid>* out) {
   out->clear();
   const double res = config.resolution_m;
@@ -61,14 +63,21 @@ Status rasterisePlanes(const std::vector<PlaneGeometry>& planes, const std::vect
         }
       }
     }
-    // Occupied: obstacles from just below the plane up to the robot's height.
+    // Occupied: walls from just below the plane, loose clutter from a bump's height, up to
+    // the robot's height.
     const Isometry3 inv = P.world_from_plane.inverse();
-    for (const Point3f& o : obstacles) {
-      const Vec3 q = inv * o.cast<double>();
-      if (q.z() < config.obstacle_floor_m || q.z() > robot.height_m) continue;
-      int r, c;
-      if (g.cellOf(q.head<2>(), &r, &c)) g.states[g.index(r, c)] = u8(CellState::kOccupied);
-    }
+    auto mark = [&](const PointList& points, double floor_m, int min_points) {
+      std::vector<int> count(g.size(), 0);
+      for (const Point3f& o : points) {
+        const Vec3 q = inv * o.cast<double>();
+        if (q.z() < floor_m || q.z() > robot.height_m) continue;
+        int r, c;
+        if (!g.cellOf(q.head<2>(), &r, &c)) continue;
+        if (++count[g.index(r, c)] >= min_points) g.states[g.index(r, c)] = u8(CellState::kOccupied);
+      }
+    };
+    mark(obstacles.edges, config.obstacle_floor_m, 1);
+    mark(obstacles.loose, config.bump_height_m, config.min_clutter_points);
     // A hole the closing filled next to an obstacle is the obstacle's own footprint (the
     // unseen floor under a wall), not floor.
     if (config.fill_holes_cells > 0) {

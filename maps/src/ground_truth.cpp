@@ -58,7 +58,14 @@ Status computeGroundTruth(const Scene& scene, GroundTruth* truth) {
     }
     for (const StairSpec& st : scene.stairs) {
       const double len = stairLength(st);
-      if (standsOn(st.start.z(), (st.start + yawDir(st.yaw_deg) * len / 2).head<2>())) p.area_m2 -= len * st.width_m;
+      const Vec3 d = yawDir(st.yaw_deg);
+      if (standsOn(st.start.z(), (st.start + d * len / 2).head<2>())) p.area_m2 -= len * st.width_m;
+      // The stair plane reaches half a tread onto the slab at its foot and at its top (its
+      // connection lines lie there): that strip is the stair's, beyond the slab's line.
+      const Vec3 foot_strip = st.start - d * (st.run_m / 4);
+      const Vec3 top_strip = st.start + d * ((st.steps - 1) * st.run_m + st.run_m / 4) + Vec3::UnitZ() * (st.steps * st.rise_m);
+      if (standsOn(foot_strip.z(), foot_strip.head<2>())) p.area_m2 -= st.run_m / 2 * st.width_m;
+      if (standsOn(top_strip.z(), top_strip.head<2>())) p.area_m2 -= st.run_m / 2 * st.width_m;
     }
     for (const BoxSpec& b : scene.boxes) {
       if (b.min.z() < s.z_m + 1.0 && b.max.z() > s.z_m && pointInPolygon(s.polygon, 0.5 * (b.min + b.max).head<2>())) {

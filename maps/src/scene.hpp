@@ -93,7 +93,7 @@ struct TruthPlane {
   double offset_m = 0.0;     ///< normal . p = offset for points p on the plane [m]
   Vec3List polygon;          ///< outline in world coordinates [m]
   Vec3 ascent = Vec3::Zero();  ///< unit ascent direction; zero for floors
-  double area_m2 = 0.0;      ///< traversable area (outline minus wall footprints) [m^2]
+  double area_m2 = 0.0;      ///< traversable area (outline minus what stands on it and the stairs' half-tread strips) [m^2]
 };
 
 struct TruthConnection {

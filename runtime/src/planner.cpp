@@ -262,21 +262,41 @@ PlanResult Planner::plan(const Query& q) const {
   spec.start_v = q.start_v_mps;
 
   const std::vector<Knot> knots = guessKnots(map_, sr.planes, lines, spec.segments_per_part, config_, q.goal.yaw_rad, &spec);
-  MsProblem problem(map_, spec, rl, oc);
-  result.segments = problem.numSegments();
-  result.variables = problem.numVariables();
-  result.constraints = problem.numConstraints();
-  const std::vector<double> x0 = initialGuess(problem, knots, eta0, config_);
-  const IpoptOutcome outcome = solveWithIpopt(problem, x0, oc, q.deadline);
+  IpoptOutcome outcome;
+  // Solves from x0 with the given rows and evaluates the result: end-of-part error, trajectory
+  // and its 50 Hz check.
+  auto solve = [&](const OptimizerConfig& rows, const std::vector<double>* x_start) {
+    MsProblem problem(map_, spec, rl, rows);
+    result.segments = problem.numSegments();
+    result.variables = problem.numVariables();
+    result.constraints = problem.numConstraints();
+    const std::vector<double> x0 = x_start ? *x_start : initialGuess(problem, knots, eta0, config_);
+    const int earlier_iterations = outcome.iterations;
+    outcome = solveWithIpopt(problem, x0, rows, q.deadline);
+    outcome.iterations += earlier_iterations;
+    std::vector<double> g(static_cast<std::size_t>(problem.numConstraints()));
+    problem.constraints(outcome.x.data(), g.data(), nullptr);
+    result.equality_error_m = 0.0;
+    for (int r = 0; r < problem.numConstraints(); ++r)
+      if (problem.rowKind(r) == MsProblem::RowKind::kShooting)
+        result.equality_error_m = std::max(result.equality_error_m, std::abs(g[static_cast<std::size_t>(r)]));
+    result.trajectory = problem.trajectory(outcome.x.data());
+    result.check = checkTrajectory(result.trajectory, map_, rl, 50.0);
+  };
+  solve(oc, nullptr);
+  // The dynamics rows sit at every dynamics_node_stride-th node; where the trajectory between
+  // them crosses a limit by more than repair_tolerance, solve again from this solution with
+  // rows at every node.
+  bool repaired = false;
+  if (outcome.solved && oc.dynamics_node_stride > 1 && result.check.worstViolation() > oc.repair_tolerance) {
+    OptimizerConfig every_node = oc;
+    every_node.dynamics_node_stride = 1;
+    const std::vector<double> x_first = outcome.x;
+    solve(every_node, &x_first);
+    repaired = true;
+  }
   result.timings.optimize_ms = msSince(t0);
   result.iterations = outcome.iterations;
-  std::vector<double> g(static_cast<std::size_t>(problem.numConstraints()));
-  problem.constraints(outcome.x.data(), g.data(), nullptr);
-  for (int r = 0; r < problem.numConstraints(); ++r)
-    if (problem.rowKind(r) == MsProblem::RowKind::kShooting)
-      result.equality_error_m = std::max(result.equality_error_m, std::abs(g[static_cast<std::size_t>(r)]));
-  result.trajectory = problem.trajectory(outcome.x.data());
-  result.check = checkTrajectory(result.trajectory, map_, rl, 50.0);
   result.length_m = result.trajectory.length();
   result.duration_s = result.trajectory.duration();
   if (outcome.timed_out) return fail(PlanStatus::kTimedOut, "the deadline passed during the optimisation (" + std::to_string(outcome.iterations) + " Ipopt iterations)");
@@ -285,6 +305,7 @@ PlanResult Planner::plan(const Query& q) const {
   msg << "planned over " << parts << (parts == 1 ? " plane" : " planes") << "; ";
   if (result.check.worstViolation() == 0.0) msg << "every constraint holds at 50 Hz";
   else msg << "worst sampled constraint use " << (1.0 + result.check.worstViolation()) * 100.0 << "% (" << result.check.worstName() << ")";
+  if (repaired) msg << " (solved again with rows at every node)";
   result.status = PlanStatus::kOk;
   result.message = msg.str();
   return result;

@@ -51,6 +51,14 @@ struct ClassifiedPlanes {
   std::vector<int> clutter;  ///< points in no plane, steep-but-not-vertical planes or small segments
 };
 
+/// Obstacle points for the grids: loose clutter points, and the densified alpha-shape
+/// boundaries of vertical planes (which start at the floor a wall stands on).
+struct ObstaclePoints {
+  PointList loose;
+  PointList edges;
+  std::size_t size() const { return loose.size() + edges.size(); }
+};
+
 /// A traversable plane placed in its own frame, with its projected points and boundary.
 struct PlaneGeometry {
   PlaneKind kind = PlaneKind::kFloor;

@@ -42,6 +42,8 @@ struct StairConfig {
   double min_riser_m = 0.05;          ///< height difference of adjacent treads, at least [m]
   double max_riser_m = 0.25;          ///< ... and at most [m]
   double max_tread_gap_m = 0.2;       ///< horizontal gap between adjacent treads, at most [m]
+  double tread_normal_deg = 40.0;     ///< unsegmented points with normals this close to vertical may be tread points [deg]
+  double tread_height_tol_m = 0.04;   ///< points of one tread lie within this of their neighbours' height [m]
   int min_treads = 3;                 ///< a flight has at least this many treads
   double min_flight_area_m2 = 1.0;    ///< a flight covers at least this much [m^2]
   double min_fill_ratio = 0.6;        ///< ... and fills this fraction of its bounding rectangle
@@ -71,7 +73,9 @@ struct GridConfig {
   double overlap_depth_m = 1.0;       ///< how far past a connection line Overlap is marked [m]
   double line_fill_m = 0.6;           ///< Unknown cells this close to a line on the plane's own side become Safe [m]
   double alpha_m = 0.15;              ///< alpha-shape radius for vertical planes' boundaries [m]
-  double obstacle_floor_m = -0.05;    ///< obstacle points lower than this above a plane are ignored [m]
+  double obstacle_floor_m = -0.05;    ///< wall boundary points lower than this above a plane are ignored [m]
+  double bump_height_m = 0.06;        ///< loose clutter points lower than this above a plane are bumps, not obstacles [m]
+  int min_clutter_points = 2;         ///< a cell is Occupied by loose clutter only with at least this many of its points
 };
 
 struct GraphConfig {

@@ -44,16 +44,16 @@ std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, 
 /// Drops ceilings seen from below (level planes with no connection, a traversable plane below
 /// them 1.5 to 6 m down under most of their area, and nothing standing on them) and stair
 /// planes connected to nothing. Connection indices are remapped. Returns the number dropped.
-int dropCeilings(std::vector<PlaneGeometry>* planes, std::vector<Connection>* connections, const PointList& obstacles,
+int dropCeilings(std::vector<PlaneGeometry>* planes, std::vector<Connection>* connections, const ObstaclePoints& obstacles,
                  const RobotConfig& robot);
 
 /// Obstacle points: alpha-shape boundaries of vertical planes (CGAL) and all clutter points.
 Status obstaclePoints(const AnalysedCloud& cloud, const ClassifiedPlanes& planes, const GridConfig& config,
-                      PointList* out);
+                      ObstaclePoints* out);
 
 /// The state grid of every plane: Unknown, Safe, Interline, Overlap, Boundary, Occupied.
 Status rasterisePlanes(const std::vector<PlaneGeometry>& planes, const std::vector<Connection>& connections,
-                       const PointList& obstacles, const GridConfig& grid, const RobotConfig& robot,
+                       const ObstaclePoints& obstacles, const GridConfig& grid, const RobotConfig& robot,
                        std::vector<PlaneGrid>* out);
 
 /// Exact signed Euclidean distance transform of a grid, with Unknown, Occupied and Boundary

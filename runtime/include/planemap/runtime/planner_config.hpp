@@ -28,6 +28,8 @@ struct RobotLimits {
 struct OptimizerConfig {
   double segment_length_m = 1.5;    ///< about this much path per polynomial segment [m]
   int dynamics_node_stride = 2;     ///< speed, coupling, acceleration and stair rows at every this-th node
+  double repair_tolerance = 0.005;  ///< a 50 Hz check finding a limit crossed by more than this fraction
+                                    ///< solves again from that solution with rows at every node
   double max_segment_length_m = 2.0;  ///< no segment may grow longer than this [m]
   int min_segments_per_plane = 2;   ///< each plane's part has at least this many segments
   int simpson_intervals = 16;       ///< Simpson intervals per segment (even); constraints are imposed at its nodes
