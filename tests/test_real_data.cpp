@@ -3,7 +3,9 @@
 // docs/compiler-results.md.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <set>
 #include <filesystem>
 
 #include "planemap/compiler/pipeline.hpp"
@@ -87,10 +89,56 @@ TEST(RealData, RoomScanGivesOneFloor) {
   EXPECT_GT(static_cast<double>(safe) * floor.grid.resolution_m * floor.grid.resolution_m, 10.0);
 }
 
-TEST(RealData, MultilayerScene20Compiles) {
+/// The planes reachable through the graph from `from`: from the vertices on its connection
+/// lines, along edges, to the planes of the lines reached.
+std::set<int> reachablePlanes(const Map& map, int from) {
+  std::vector<bool> seen(map.vertices.size(), false);
+  std::vector<int> stack;
+  for (std::size_t v = 0; v < map.vertices.size(); ++v) {
+    const Connection& c = map.connections[static_cast<std::size_t>(map.vertices[v].connection)];
+    if (c.plane_a == from || c.plane_b == from) seen[v] = true, stack.push_back(static_cast<int>(v));
+  }
+  while (!stack.empty()) {
+    const int v = stack.back();
+    stack.pop_back();
+    for (const GraphEdge& e : map.edges) {
+      const int w = e.vertex_a == v ? e.vertex_b : e.vertex_b == v ? e.vertex_a : -1;
+      if (w >= 0 && !seen[static_cast<std::size_t>(w)]) seen[static_cast<std::size_t>(w)] = true, stack.push_back(w);
+    }
+  }
+  std::set<int> planes{from};
+  for (std::size_t v = 0; v < map.vertices.size(); ++v) {
+    if (!seen[v]) continue;
+    const Connection& c = map.connections[static_cast<std::size_t>(map.vertices[v].connection)];
+    planes.insert(c.plane_a);
+    planes.insert(c.plane_b);
+  }
+  return planes;
+}
+
+// A 0.15 m voxel map: its ramp is a staircase of 0.15 m voxel steps. Plainly there (the data
+// README: "ground, raised platforms and a bridge near z 3 m, ramps"): the raised level near
+// 3 m is reachable from the ground through the graph, up the ramp.
+TEST(RealData, MultilayerScene20PlatformReachableFromTheGround) {
   REQUIRE_SHARED_DATA("multilayer_scene20.pcd");
   const Map map = compile("multilayer_scene20.pcd");
-  EXPECT_GE(map.planes.size(), 3u);
+  int ground = -1;
+  double ground_area = 0.0;
+  for (const Plane& p : map.planes) {
+    const double z = p.world_from_plane.translation().z();
+    const double a = static_cast<double>(std::count(p.grid.states.begin(), p.grid.states.end(), static_cast<std::uint8_t>(CellState::kSafe)));
+    if (p.kind == PlaneKind::kFloor && z < 0.5 && a > ground_area) ground = p.id, ground_area = a;
+  }
+  ASSERT_GE(ground, 0) << "no ground plane";
+  const std::set<int> reach = reachablePlanes(map, ground);
+  int raised = 0;
+  for (const Plane& p : map.planes) {
+    const double z = p.world_from_plane.translation().z();
+    if (p.kind != PlaneKind::kFloor || z < 2.5 || z > 3.5) continue;
+    ++raised;
+    EXPECT_TRUE(reach.count(p.id)) << "the raised plane " << p.id << " at " << z << " m is not reachable from the ground";
+  }
+  EXPECT_GE(raised, 1) << "no raised level near 3 m";
 }
 
 TEST(RealData, SpiralRampsCompile) {

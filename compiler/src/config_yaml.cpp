@@ -61,7 +61,7 @@ std::vector<Binding> bindings() {
   PM_REAL("classify.min_plane_area_m2", classify.min_plane_area_m2, 0.0, 1000.0, "traversable planes smaller than this are clutter [m^2]");
   PM_REAL("classify.min_plane_width_m", classify.min_plane_width_m, 0.0, 100.0, "traversable planes narrower than this are clutter (wall tops) [m]");
   PM_REAL("classify.floor_max_deg", classify.floor_max_deg, 0.0, 30.0, "traversable planes flatter than this are floors, steeper ones ramps [deg]");
-  PM_REAL("stairs.max_tread_depth_m", stairs.max_tread_depth_m, 0.05, 3.0, "treads are level segments at most this deep [m]");
+  PM_REAL("stairs.max_tread_depth_m", stairs.max_tread_depth_m, 0.05, 3.0, "treads are level segments at most this deep (on sparse clouds at least 5 point spacings: a voxelised ramp's steps are several voxels deep) [m]");
   PM_REAL("stairs.min_riser_m", stairs.min_riser_m, 0.0, 1.0, "adjacent treads differ in height by at least this [m]");
   PM_REAL("stairs.max_riser_m", stairs.max_riser_m, 0.01, 1.0, "... and by at most this [m]");
   PM_REAL("stairs.max_tread_gap_m", stairs.max_tread_gap_m, 0.01, 2.0, "adjacent treads are at most this far apart horizontally [m]");

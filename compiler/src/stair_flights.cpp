@@ -320,12 +320,29 @@ struct Tread {
   int segment = -1;
 };
 
+/// Median distance from a point to its nearest neighbour (over every 16th point) [m].
+double medianSpacing(const AnalysedCloud& cloud) {
+  const int k = cloud.neighbours_per_point;
+  if (k < 2 || cloud.points.empty()) return 0.0;
+  std::vector<double> d;
+  for (std::size_t i = 0; i < cloud.points.size(); i += 16) {
+    const int j = cloud.neighbours[i * static_cast<std::size_t>(k) + 1];
+    if (j >= 0) d.push_back((cloud.points[static_cast<std::size_t>(j)] - cloud.points[i]).norm());
+  }
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
 /// Level patches among the points: those whose normals lie within tread_normal_deg of vertical,
-/// split per 0.1 m column into height levels and joined across neighbouring columns whose
+/// split per column (0.1 m, wider on sparse clouds) into height levels and joined across neighbouring columns whose
 /// levels lie within tread_height_tol_m. Patches that are level and no deeper than a tread are
 /// returned, ordered by their first point.
-std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<int>& points, const StairConfig& config) {
-  const double cell = 0.1;
+std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<int>& points, const StairConfig& config,
+                                double spacing_m, double max_depth_m) {
+  // Columns no narrower than the points' spacing, so that neighbouring points of a sparse
+  // cloud (a 0.15 m voxel map) fall in neighbouring columns.
+  const double cell = std::max(0.1, 1.25 * spacing_m);
   const double min_nz = std::cos(config.tread_normal_deg * kDeg);
   const double tol = config.tread_height_tol_m;
   std::map<std::int64_t, std::vector<int>> columns;  // ordered: the same cloud gives the same patches
@@ -386,7 +403,7 @@ std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<in
     std::sort(p.indices.begin(), p.indices.end());
     detail::fitPlane(cloud, &p);
     if (p.inclination_rad > 10.0 * kDeg) continue;
-    if (minorHorizontalExtent(cloud, p.indices) > config.max_tread_depth_m) continue;
+    if (minorHorizontalExtent(cloud, p.indices) > max_depth_m) continue;
     patches.push_back(Tread{std::move(p.indices), p.centroid.z(), -1});
   }
   std::sort(patches.begin(), patches.end(), [](const Tread& a, const Tread& b) { return a.indices[0] < b.indices[0]; });
@@ -484,11 +501,13 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
   std::vector<bool> remove_traversable(planes->traversable.size(), false);
   std::vector<bool> remove_vertical(planes->vertical.size(), false);
   // Tread segments: level and no deeper than a tread (judged before they absorb clutter).
+  const double spacing = medianSpacing(cloud);
+  const double max_depth = std::max(config.max_tread_depth_m, 5.0 * spacing);
   std::vector<int> tread_segments;
   for (std::size_t k = 0; k < planes->traversable.size(); ++k) {
     const PlaneCandidate& p = planes->traversable[k];
     if (p.inclination_rad > 10.0 * kDeg) continue;
-    if (minorHorizontalExtent(cloud, p.indices) > config.max_tread_depth_m) continue;
+    if (minorHorizontalExtent(cloud, p.indices) > max_depth) continue;
     tread_segments.push_back(static_cast<int>(k));
   }
   // Clutter lying on the planes found so far is theirs.
@@ -513,7 +532,7 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
   // 1. Chains of treads; the points of the pool on a flight (its risers, the blurred edges of
   //    its steps) are the flight's.
   {
-    std::vector<Tread> patches = levelPatches(cloud, pool, config);
+    std::vector<Tread> patches = levelPatches(cloud, pool, config, spacing, max_depth);
     for (Tread& t : patches) treads.push_back(std::move(t));
   }
   std::vector<PlaneCandidate> stairs = flightsFromTreads(cloud, config, treads, &remove_traversable);
