@@ -2,6 +2,8 @@
 // hand-made two-plane map; the quintic Hermite basis and the sampler against their definitions.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -14,7 +16,9 @@
 #include "planemap/runtime/speed_limit.hpp"
 
 // Every allocation in this test binary is counted, so a test can show that sampling a
-// trajectory allocates nothing.
+// trajectory allocates nothing. The replaced operator new and delete are a matched
+// malloc/free pair; GCC 12 cannot see that through inlined allocators and warns.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 static std::atomic<long> g_allocations{0};
 void* operator new(std::size_t n) {
   ++g_allocations;
@@ -146,6 +150,83 @@ TEST(MsProblem, JacobianMatchesFiniteDifferences) {
     }
   }
   for (int k = 0; k < 5; ++k) EXPECT_GT(kinds_seen[k], 0) << "constraint kind " << k << " never exercised";
+}
+
+/// The Hessian of the Lagrangian σ f + λᵀ g as a dense symmetric matrix.
+Eigen::MatrixXd denseHessian(const MsProblem& p, const std::vector<double>& x, double sigma, const std::vector<double>& lambda) {
+  const int nnz = p.numHessianNonzeros();
+  std::vector<int> rows(static_cast<std::size_t>(nnz)), cols(static_cast<std::size_t>(nnz));
+  std::vector<double> values(static_cast<std::size_t>(nnz));
+  p.hessianStructure(rows.data(), cols.data());
+  p.hessianValues(x.data(), sigma, lambda.data(), values.data());
+  const int n = p.numVariables();
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  for (int e = 0; e < nnz; ++e) {
+    const int r = rows[static_cast<std::size_t>(e)], c = cols[static_cast<std::size_t>(e)];
+    H(r, c) += values[static_cast<std::size_t>(e)];
+    if (r != c) H(c, r) += values[static_cast<std::size_t>(e)];
+  }
+  return H;
+}
+
+/// σ ∇f + Jᵀ λ from the analytic gradient and Jacobian.
+std::vector<double> lagrangianGradient(const MsProblem& p, const std::vector<double>& x, double sigma,
+                                       const std::vector<double>& lambda) {
+  const int nnz = p.numJacobianNonzeros();
+  std::vector<int> rows(static_cast<std::size_t>(nnz)), cols(static_cast<std::size_t>(nnz));
+  std::vector<double> jac(static_cast<std::size_t>(nnz)), grad(x.size());
+  p.jacobianStructure(rows.data(), cols.data());
+  p.objective(x.data(), grad.data());
+  p.constraints(x.data(), nullptr, jac.data());
+  for (double& g : grad) g *= sigma;
+  for (int e = 0; e < nnz; ++e) {
+    grad[static_cast<std::size_t>(cols[static_cast<std::size_t>(e)])] +=
+        lambda[static_cast<std::size_t>(rows[static_cast<std::size_t>(e)])] * jac[static_cast<std::size_t>(e)];
+  }
+  return grad;
+}
+
+// The exact Hessian (differences of the analytic gradients per segment) against central
+// differences of the whole Lagrangian gradient; the convexified one is positive
+// semidefinite and equal to it where the exact one already is.
+TEST(MsProblem, HessianMatchesFiniteDifferencesAndConvexifiedIsSemidefinite) {
+  Fixture f;
+  f.config.convex_hessian = false;
+  const MsProblem exact(f.map, f.spec, f.limits, f.config);
+  f.config.convex_hessian = true;
+  const MsProblem convex(f.map, f.spec, f.limits, f.config);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 3; ++trial) {
+    const std::vector<double> x = randomPoint(exact, &rng);
+    std::vector<double> lambda(static_cast<std::size_t>(exact.numConstraints()));
+    for (double& l : lambda) l = u(rng);
+    const double sigma = 0.7;
+    const Eigen::MatrixXd H = denseHessian(exact, x, sigma, lambda);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
+      std::vector<double> a = x, b = x;
+      a[i] += h;
+      b[i] -= h;
+      const std::vector<double> ga = lagrangianGradient(exact, a, sigma, lambda), gb = lagrangianGradient(exact, b, sigma, lambda);
+      for (std::size_t j = 0; j < x.size(); ++j) {
+        const double fd = (ga[j] - gb[j]) / (2 * h);
+        ASSERT_NEAR(H(static_cast<int>(j), static_cast<int>(i)), fd, 1e-4 * std::max(1.0, std::abs(fd)))
+            << "entry " << j << ", " << i;
+      }
+    }
+    const Eigen::MatrixXd C = denseHessian(convex, x, sigma, lambda);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(C);
+    EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-8 * std::max(1.0, eig.eigenvalues().maxCoeff()));
+    // With the constraints' curvature off (λ = 0) only the objective remains, whose blocks are
+    // semidefinite where the durations are positive: both Hessians agree there.
+    const std::vector<double> zero(lambda.size(), 0.0);
+    const Eigen::MatrixXd E0 = denseHessian(exact, x, 1.0, zero), C0 = denseHessian(convex, x, 1.0, zero);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig0(E0);
+    if (eig0.eigenvalues().minCoeff() >= 0.0) {
+      EXPECT_LT((E0 - C0).norm(), 1e-6 * std::max(1.0, E0.norm()));
+    }
+  }
 }
 
 TEST(MsProblem, TrajectoryReproducesKnotDataAndShootingIntegral) {

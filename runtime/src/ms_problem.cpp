@@ -1,5 +1,6 @@
 #include "planemap/runtime/ms_problem.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -419,9 +420,18 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
       xs[gj] = x[gj];
       for (int i = 0; i < n; ++i) H(i, j) = (plus[i] - minus[i]) / (2.0 * h);
     }
+    H = 0.5 * (H + H.transpose()).eval();
+    if (config_.convex_hessian) {
+      // Each segment's block with its negative eigenvalues flipped (|λ|, as in saddle-free
+      // Newton): the sum is then positive semidefinite and Ipopt needs no inertia correction
+      // (one factorisation per iteration, no heavy damping of the step). Clipping them to 0
+      // instead stalls the spiral queries at the iteration limit.
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
+      H = eig.eigenvectors() * eig.eigenvalues().cwiseAbs().asDiagonal() * eig.eigenvectors().transpose();
+    }
     double* v = values + s.hess_begin;
     for (int a = 0; a < n; ++a)
-      for (int b = 0; b <= a; ++b) *v++ = 0.5 * (H(a, b) + H(b, a));
+      for (int b = 0; b <= a; ++b) *v++ = H(a, b);
   }
 }
 

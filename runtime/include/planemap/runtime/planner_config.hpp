@@ -47,6 +47,7 @@ struct OptimizerConfig {
   int stall_iterations = 3;              ///< ... for this many feasible iterates in a row
   double tolerance = 1e-5;              ///< Ipopt's tol
   double constraint_tolerance = 1e-5;   ///< Ipopt's constr_viol_tol [m, normalised constraints]
+  bool convex_hessian = true;           ///< each segment's Hessian block with its negative eigenvalues flipped (positive semidefinite)
   bool exact_hessian = true;            ///< Newton steps with the Hessian (central differences of the analytic
                                         ///< gradients); false: Ipopt's limited-memory approximation
   int lbfgs_history = 6;                ///< limited-memory Hessian history
