@@ -126,8 +126,10 @@ int main(int argc, char** argv) {
     void (*apply)(rt::PlannerConfig*);
   };
   const Variant variants[] = {
-      {"default: exact Hessian, 16 Simpson intervals, dynamics rows at every 2nd node, 3 % margin", [](rt::PlannerConfig*) {}},
+      {"default: Hessian blocks with negative eigenvalues flipped, 16 Simpson intervals, dynamics rows at every 2nd node (every node if the 50 Hz check finds a limit crossed), 3 % margin", [](rt::PlannerConfig*) {}},
+      {"plain differenced Hessian (indefinite; Ipopt corrects its inertia)", [](rt::PlannerConfig* c) { c->optimizer.convex_hessian = false; }},
       {"limited-memory BFGS Hessian", [](rt::PlannerConfig* c) { c->optimizer.exact_hessian = false; }},
+      {"no repair solve", [](rt::PlannerConfig* c) { c->optimizer.repair_tolerance = 1.0; }},
       {"8 Simpson intervals", [](rt::PlannerConfig* c) { c->optimizer.simpson_intervals = 8; }},
       {"dynamics rows at every node, 1 % margin", [](rt::PlannerConfig* c) { c->optimizer.dynamics_node_stride = 1; c->optimizer.constraint_margin = 0.01; }},
       {"segments of 3 m", [](rt::PlannerConfig* c) { c->optimizer.segment_length_m = 3.0; c->optimizer.max_segment_length_m = 4.0; }},
