@@ -50,14 +50,12 @@ TEST_P(CompilerScene, MatchesGroundTruth) {
 INSTANTIATE_TEST_SUITE_P(AllScenes, CompilerScene, ::testing::Values("platform", "multilayer", "building", "planes"),
                          [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 
-// Spiral stairs: every criterion, but the Safe area of its nine short flights is held to 20 %
-// (issue 3: 15 %; some are up to 17 % over) and their lines to 12 cm (issue 3: 10 cm; one is
-// 11 cm off), docs/compiler-results.md. What passes only the loosened test is printed as a
-// known gap.
-TEST(CompilerSceneGaps, SpiralStairsWithLooserFlightAreas) {
+// Spiral stairs: every criterion, but the lines of its nine short flights are held to 12 cm
+// (issue 3: 10 cm; the top line of one flight is 11 cm off, docs/compiler-results.md). What
+// passes only the loosened test is printed as a known gap.
+TEST(CompilerSceneGaps, SpiralStairsWithLooserFlightLines) {
   const Compiled c = compileScene("spiral_stairs", 400);
   testing::TruthTolerances loose;
-  loose.stair_area_fraction = 0.20;
   loose.stair_line_m = 0.12;
   const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map, loose);
   std::printf("%s", cmp.report.c_str());

@@ -82,7 +82,7 @@ std::vector<Binding> bindings() {
   PM_REAL("grid.resolution_m", grid.resolution_m, 0.01, 2.0, "grid cell size [m]");
   PM_INT("grid.fill_holes_cells", grid.fill_holes_cells, 0, 20, "morphological closing radius for the Safe mask [cells]");
   PM_REAL("grid.overlap_depth_m", grid.overlap_depth_m, 0.0, 20.0, "Overlap is marked this far past a connection line [m]");
-  PM_REAL("grid.line_fill_m", grid.line_fill_m, 0.0, 5.0, "Unknown cells this close to a connection line on the plane's own side become Safe [m]");
+  PM_REAL("grid.line_fill_m", grid.line_fill_m, 0.0, 5.0, "Unknown cells on the plane's own side of a connection line, across from it and this close to it, become Safe [m]");
   PM_REAL("grid.alpha_m", grid.alpha_m, 0.01, 10.0, "alpha-shape radius for vertical planes' boundaries [m]");
   PM_REAL("grid.obstacle_floor_m", grid.obstacle_floor_m, -1.0, 1.0, "wall boundary points lower than this above a plane are ignored [m]");
   PM_INT("grid.min_clutter_points", grid.min_clutter_points, 1, 1000, "a cell is Occupied by loose clutter only with at least this many clutter points in it (a lone noise point is not an obstacle)");

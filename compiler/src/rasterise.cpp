@@ -3,9 +3,9 @@
 //   Occupied   cells under a wall boundary point from obstacle_floor_m, or under at least
 //              min_clutter_points loose clutter points from bump_height_m, up to the robot's
 //              height
-//   Interline  cells on a connection line of the plane (Unknown cells between the line and the
-//              plane's own points, up to line_fill_m, become Safe: a stair's line lies half a
-//              tread before its first riser)
+//   Interline  cells on a connection line of the plane (Unknown cells across from the line,
+//              between it and the plane's own points, up to line_fill_m, become Safe: a
+//              stair's line lies half a tread before its first riser)
 //   Overlap    cells past a connection line inside the other plane's boundary
 //   Boundary   Overlap cells next to Safe ones (the sides of a ramp or stair, not its line)
 #include <opencv2/imgproc.hpp>
@@ -154,9 +154,9 @@ Status rasterisePlanes(const std::vector<PlaneGeometry>& planes, const std::vect
           const double side = other_side * nrm.dot(x - a);
           if (side > 0.0 && side <= config.overlap_depth_m && pointInPolygon(other_poly, x)) {
             s = u8(CellState::kOverlap);
-          } else if (side <= 0.0 && s == u8(CellState::kUnknown) && distanceToSegment(x, a, b) <= config.line_fill_m &&
-                     pointInPolygon(P.polygon, x)) {
-            s = u8(CellState::kSafe);  // the gap between a line and the plane's first points
+          } else if (side <= 0.0 && s == u8(CellState::kUnknown) && -side <= config.line_fill_m && dir.dot(x - a) >= 0.0 &&
+                     dir.dot(x - a) <= len && pointInPolygon(P.polygon, x)) {
+            s = u8(CellState::kSafe);  // the gap between a line and the plane's first points, across the line only
           }
         }
       }
