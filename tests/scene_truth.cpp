@@ -37,25 +37,16 @@ double lineDistance(const Vec3& x, const Vec3& a, const Vec3& b) {
 
 }  // namespace
 
-TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundTruth& truth, const Map& map,
-                               const TruthTolerances& tolerances) {
+TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundTruth& truth, const Map& map) {
   constexpr double kAreaFraction = 0.15, kLineM = 0.10;  // issue 3's thresholds
   TruthComparison out;
   std::ostringstream rep;
-  bool stair_context = false;  // set while checking something that involves a stair
   auto fail = [&](const std::string& s) { out.failures.push_back(scene.name + ": " + s); };
-  // A criterion met only within the loosened stair tolerance: a known gap, not a failure.
-  auto judge = [&](double error, double strict, double loose, const std::string& s) {
-    if (error <= strict) return;
-    if (stair_context && error <= loose) rep << "known gap (within the loosened tolerance): " << s << "\n";
-    else fail(s);
-  };
   out.match.assign(truth.planes.size(), -1);
   std::vector<bool> used(map.planes.size(), false);
   rep << "truth plane          kind   found  normal_err_deg  offset_err_m  area_truth  area_found\n";
   for (std::size_t t = 0; t < truth.planes.size(); ++t) {
     const scenes::TruthPlane& tp = truth.planes[t];
-    stair_context = tp.kind == "stair";
     const Vec3 c = centroid(tp.polygon);
     int best = -1;
     double best_err = 1e9;
@@ -89,15 +80,15 @@ TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundT
     if (std::string(toString(p.kind)) != tp.kind) fail("'" + tp.name + "' found as " + toString(p.kind) + ", truth " + tp.kind);
     if (ang > 3.0) fail("'" + tp.name + "' normal off by " + std::to_string(ang) + " deg");
     if (off > 0.05) fail("'" + tp.name + "' offset off by " + std::to_string(off) + " m");
-    judge(std::abs(area - tp.area_m2) / tp.area_m2, kAreaFraction, tolerances.stair_area_fraction,
-          "'" + tp.name + "' Safe area " + std::to_string(area) + " m^2, truth " + std::to_string(tp.area_m2));
+    if (std::abs(area - tp.area_m2) > kAreaFraction * tp.area_m2) {
+      fail("'" + tp.name + "' Safe area " + std::to_string(area) + " m^2, truth " + std::to_string(tp.area_m2));
+    }
     if (tp.kind == "stair") {
       const double asc = std::acos(std::clamp(p.world_from_plane.linear().col(0).dot(tp.ascent), -1.0, 1.0)) / kDeg;
       if (asc > 5.0) fail("'" + tp.name + "' ascent off by " + std::to_string(asc) + " deg");
     }
   }
   for (std::size_t m = 0; m < map.planes.size(); ++m) {
-    stair_context = map.planes[m].kind == PlaneKind::kStair;
     if (!used[m] && safeArea(map.planes[m]) >= 1.0) {
       fail("extra plane " + std::to_string(m) + " (" + toString(map.planes[m].kind) + ", offset " +
            std::to_string(map.planes[m].offset()) + ", Safe " + std::to_string(safeArea(map.planes[m])) + " m^2)");
@@ -108,8 +99,6 @@ TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundT
   for (const scenes::TruthConnection& tc : truth.connections) {
     const int a = out.match[static_cast<std::size_t>(tc.plane_a)], b = out.match[static_cast<std::size_t>(tc.plane_b)];
     const std::string name = truth.planes[static_cast<std::size_t>(tc.plane_a)].name + "-" + truth.planes[static_cast<std::size_t>(tc.plane_b)].name;
-    stair_context = truth.planes[static_cast<std::size_t>(tc.plane_a)].kind == "stair" ||
-                    truth.planes[static_cast<std::size_t>(tc.plane_b)].kind == "stair";
     if (a < 0 || b < 0) {
       fail("connection " + name + ": a plane is missing");
       continue;
@@ -125,7 +114,7 @@ TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundT
       best_line = std::min(best_line, std::max(d0, d1));
     }
     if (best_line > 1e299) fail("connection " + name + " not found");
-    else judge(best_line, kLineM, tolerances.stair_line_m, "connection " + name + " " + std::to_string(best_line) + " m off its truth line");
+    else if (best_line > kLineM) fail("connection " + name + " " + std::to_string(best_line) + " m off its truth line");
   }
   // The graph joins exactly the plane pairs the truth joins.
   std::set<std::pair<int, int>> graph_pairs;
@@ -133,19 +122,12 @@ TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundT
     const Connection& c = map.connections[static_cast<std::size_t>(v.connection)];
     graph_pairs.insert({std::min(c.plane_a, c.plane_b), std::max(c.plane_a, c.plane_b)});
   }
-  auto involves_stair = [&](const std::pair<int, int>& p) {
-    return map.planes[static_cast<std::size_t>(p.first)].kind == PlaneKind::kStair ||
-           map.planes[static_cast<std::size_t>(p.second)].kind == PlaneKind::kStair;
-  };
   for (const auto& p : truth_pairs) {
-    stair_context = involves_stair(p);
     if (!graph_pairs.count(p)) fail("graph does not join planes " + std::to_string(p.first) + " and " + std::to_string(p.second));
   }
   for (const auto& p : graph_pairs) {
-    stair_context = involves_stair(p);
     if (!truth_pairs.count(p)) fail("graph joins planes " + std::to_string(p.first) + " and " + std::to_string(p.second) + ", the truth does not");
   }
-  stair_context = false;
   // Walls standing on a plane are Occupied along their base.
   for (const scenes::TruthObstacle& o : truth.obstacles) {
     if (o.kind != "wall") continue;

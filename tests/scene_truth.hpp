@@ -15,15 +15,7 @@ struct TruthComparison {
   std::string report;                 ///< a readable table of what was matched
 };
 
-/// Issue 3's thresholds. A scene whose stairs docs/compiler-results.md lists as short of them
-/// may loosen the stair ones: a stair beyond the issue's threshold but within the loosened one
-/// is reported as a known gap, beyond both it fails.
-struct TruthTolerances {
-  double stair_area_fraction = 0.15;  ///< Safe area of a stair plane within this fraction of the truth
-  double stair_line_m = 0.10;         ///< a stair's connection line within this of the truth
-};
-
-TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundTruth& truth, const Map& map,
-                               const TruthTolerances& tolerances = {});
+/// Issue 3's criteria, every one a failure when not met.
+TruthComparison compareToTruth(const scenes::Scene& scene, const scenes::GroundTruth& truth, const Map& map);
 
 }  // namespace planemap::testing

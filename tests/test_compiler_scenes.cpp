@@ -50,14 +50,10 @@ TEST_P(CompilerScene, MatchesGroundTruth) {
 INSTANTIATE_TEST_SUITE_P(AllScenes, CompilerScene, ::testing::Values("platform", "multilayer", "building", "planes"),
                          [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 
-// Spiral stairs: every criterion, but the lines of its nine short flights are held to 12 cm
-// (issue 3: 10 cm; the top line of one flight is 11 cm off, docs/compiler-results.md). What
-// passes only the loosened test is printed as a known gap.
-TEST(CompilerSceneGaps, SpiralStairsWithLooserFlightLines) {
+// Spiral stairs: nine 4-riser flights, each found as a stair plane (besides every criterion).
+TEST(CompilerScene, SpiralStairsEveryFlightIsAStair) {
   const Compiled c = compileScene("spiral_stairs", 400);
-  testing::TruthTolerances loose;
-  loose.stair_line_m = 0.12;
-  const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map, loose);
+  const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map);
   std::printf("%s", cmp.report.c_str());
   for (const std::string& f : cmp.failures) ADD_FAILURE() << f;
   int flights = 0;

@@ -23,9 +23,10 @@ void fitPlane(const AnalysedCloud& cloud, PlaneCandidate* plane) {
   Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);
   Vec3 n = eig.eigenvectors().col(0);
   if (n.z() < 0.0 || (n.z() == 0.0 && n.x() < 0.0)) n = -n;
+  if (!plane->fixed_normal.isZero()) n = plane->fixed_normal;
   plane->normal = n.normalized();
   plane->centroid = mean;
-  plane->rms_m = std::sqrt(std::max(0.0, eig.eigenvalues()(0)));
+  plane->rms_m = std::sqrt(std::max(0.0, plane->normal.dot(cov * plane->normal)));
   plane->inclination_rad = inclinationRad(plane->normal);
 }
 

@@ -410,6 +410,31 @@ std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<in
   return patches;
 }
 
+/// The normal of the plane through the centres of a flight's treads: their heights against
+/// their positions along the ascent, one point per tread (the plane through the middle of every
+/// riser). The orthogonal fit of all the points reads the treads' horizontal spread as noise
+/// and comes out a degree or two too shallow on short flights.
+Vec3 normalThroughTreadCentres(const AnalysedCloud& cloud, const PlaneCandidate& flight, const std::vector<Tread>& treads,
+                               const std::vector<int>& slots) {
+  const Vec3 ascent = ascentDirection(flight.normal);
+  if (ascent.isZero() || slots.size() < 2) return Vec3::Zero();
+  const Vec3 up = Vec3::UnitZ();
+  const Vec3 run = (ascent - up * ascent.z()).normalized();  // horizontal ascent direction
+  double su = 0, sz = 0, suu = 0, suz = 0;
+  for (int t : slots) {
+    Vec3 c = Vec3::Zero();
+    for (int i : treads[static_cast<std::size_t>(t)].indices) c += cloud.points[static_cast<std::size_t>(i)].cast<double>();
+    c /= static_cast<double>(treads[static_cast<std::size_t>(t)].indices.size());
+    const double u = run.dot(c);
+    su += u, sz += c.z(), suu += u * u, suz += u * c.z();
+  }
+  const double n = static_cast<double>(slots.size());
+  const double var = suu - su * su / n;
+  if (var < 1e-6) return Vec3::Zero();
+  const double slope = (suz - su * sz / n) / var;
+  return (up - slope * run).normalized();
+}
+
 /// Flights as chains of treads: treads within max_tread_gap_m of each other horizontally whose
 /// heights differ by a riser join one chain; a chain of at least min_treads distinct heights
 /// whose points fit an inclined plane like a sawtooth is a flight. Segments used are marked.
@@ -490,6 +515,8 @@ std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const 
       const int seg = treads[static_cast<std::size_t>(t)].segment;
       if (seg >= 0) (*used_segment)[static_cast<std::size_t>(seg)] = true;
     }
+    stair.fixed_normal = normalThroughTreadCentres(cloud, stair, treads, slots);
+    detail::fitPlane(cloud, &stair);
     flights.push_back(std::move(stair));
   }
   return flights;

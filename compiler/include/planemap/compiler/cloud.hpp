@@ -41,6 +41,9 @@ struct PlaneCandidate {
   double inclination_rad = 0.0;
   double rms_m = 0.0;  ///< RMS distance of the points to the plane
   PlaneKind kind = PlaneKind::kFloor;
+  /// Non-zero: refits keep this normal and only move the plane to the points' centroid (a
+  /// flight whose inclination was fitted through its treads' centres).
+  Vec3 fixed_normal = Vec3::Zero();
   double offset() const { return normal.dot(centroid); }
 };
 
