@@ -320,6 +320,26 @@ struct Tread {
   int segment = -1;
 };
 
+/// Unites the items of every 2D cell with those of its 8 neighbours (and of the cell itself
+/// with `own_cell`) for which `joins(a, b)` holds.
+template <typename Joins>
+void uniteNeighbours(const std::unordered_map<std::int64_t, std::vector<int>>& cells, bool own_cell,
+                     detail::DisjointSets* sets, Joins joins) {
+  for (const auto& [key, items] : cells) {
+    int x, y, z;
+    detail::cellCoords(key, &x, &y, &z);
+    for (int d = 0; d < 9; ++d) {
+      const auto it = cells.find(cellKey(x + d % 3 - 1, y + d / 3 - 1, 0));
+      if (it == cells.end() || (!own_cell && it->first == key)) continue;
+      for (int a : items) {
+        for (int b : it->second) {
+          if (a != b && joins(a, b)) sets->unite(a, b);
+        }
+      }
+    }
+  }
+}
+
 /// Median distance from a point to its nearest neighbour (over every 16th point) [m].
 double medianSpacing(const AnalysedCloud& cloud) {
   const int k = cloud.neighbours_per_point;
@@ -377,19 +397,9 @@ std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<in
     }
   }
   detail::DisjointSets sets(levels.size());
-  for (const auto& [key, slots] : column_levels) {
-    int x, y, z;
-    detail::cellCoords(key, &x, &y, &z);
-    for (int d = 0; d < 9; ++d) {
-      const auto it = column_levels.find(cellKey(x + d % 3 - 1, y + d / 3 - 1, 0));
-      if (it == column_levels.end() || it->first == key) continue;
-      for (int a : slots) {
-        for (int b : it->second) {
-          if (std::abs(levels[static_cast<std::size_t>(a)].z - levels[static_cast<std::size_t>(b)].z) <= tol) sets.unite(a, b);
-        }
-      }
-    }
-  }
+  uniteNeighbours(column_levels, /*own_cell=*/false, &sets, [&](int a, int b) {
+    return std::abs(levels[static_cast<std::size_t>(a)].z - levels[static_cast<std::size_t>(b)].z) <= tol;
+  });
   std::map<int, std::vector<int>> groups;  // root -> level slots
   for (std::size_t k = 0; k < levels.size(); ++k) groups[sets.find(static_cast<int>(k))].push_back(static_cast<int>(k));
   std::vector<Tread> patches;
@@ -450,21 +460,10 @@ std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const 
     }
   }
   detail::DisjointSets sets(treads.size());
-  for (const auto& [key, slots] : grid) {
-    int x, y, z;
-    detail::cellCoords(key, &x, &y, &z);
-    for (int d = 0; d < 9; ++d) {
-      const auto it = grid.find(cellKey(x + d % 3 - 1, y + d / 3 - 1, 0));
-      if (it == grid.end()) continue;
-      for (int a : slots) {
-        for (int b : it->second) {
-          if (a >= b) continue;
-          const double dz = std::abs(treads[static_cast<std::size_t>(a)].z - treads[static_cast<std::size_t>(b)].z);
-          if (dz >= config.min_riser_m && dz <= config.max_riser_m) sets.unite(a, b);
-        }
-      }
-    }
-  }
+  uniteNeighbours(grid, /*own_cell=*/true, &sets, [&](int a, int b) {
+    const double dz = std::abs(treads[static_cast<std::size_t>(a)].z - treads[static_cast<std::size_t>(b)].z);
+    return dz >= config.min_riser_m && dz <= config.max_riser_m;
+  });
   std::map<int, std::vector<int>> chains;  // root -> tread slots
   for (std::size_t t = 0; t < treads.size(); ++t) chains[sets.find(static_cast<int>(t))].push_back(static_cast<int>(t));
   std::vector<PlaneCandidate> flights;

@@ -287,13 +287,22 @@ PlanResult Planner::plan(const Query& q) const {
   // The dynamics rows sit at every dynamics_node_stride-th node; where the trajectory between
   // them crosses a limit by more than repair_tolerance, solve again from this solution with
   // rows at every node.
-  bool repaired = false;
+  // If that solve does not finish (no convergence, or the deadline), the first solution stands.
+  std::string repair_note;
   if (outcome.solved && oc.dynamics_node_stride > 1 && result.check.worstViolation() > oc.repair_tolerance) {
     OptimizerConfig every_node = oc;
     every_node.dynamics_node_stride = 1;
-    const std::vector<double> x_first = outcome.x;
-    solve(every_node, &x_first);
-    repaired = true;
+    const PlanResult first_result = result;
+    const IpoptOutcome first_outcome = outcome;
+    solve(every_node, &first_outcome.x);
+    repair_note = " (solved again with rows at every node)";
+    if (!outcome.solved || outcome.timed_out) {
+      const int iterations = outcome.iterations;
+      result = first_result;
+      outcome = first_outcome;
+      outcome.iterations = iterations;
+      repair_note = " (a second solve with rows at every node did not finish)";
+    }
   }
   result.timings.optimize_ms = msSince(t0);
   result.iterations = outcome.iterations;
@@ -305,7 +314,7 @@ PlanResult Planner::plan(const Query& q) const {
   msg << "planned over " << parts << (parts == 1 ? " plane" : " planes") << "; ";
   if (result.check.worstViolation() == 0.0) msg << "every constraint holds at 50 Hz";
   else msg << "worst sampled constraint use " << (1.0 + result.check.worstViolation()) * 100.0 << "% (" << result.check.worstName() << ")";
-  if (repaired) msg << " (solved again with rows at every node)";
+  msg << repair_note;
   result.status = PlanStatus::kOk;
   result.message = msg.str();
   return result;
