@@ -19,6 +19,7 @@ planemap_add_library(compiler SHARED SOURCES
   src/plane_fit.cpp
   src/classify_planes.cpp
   src/stair_flights.cpp
+  src/stair_chains.cpp
   src/boundary.cpp
   src/connect.cpp
   src/obstacle_points.cpp

@@ -14,6 +14,7 @@
 #include "planemap/common/geometry.hpp"
 #include "planemap/compiler/stages.hpp"
 #include "plane_fit.hpp"
+#include "stair_chains.hpp"
 
 namespace planemap::compiler {
 namespace {
@@ -22,29 +23,9 @@ using detail::cellIndex;
 using detail::cellKey;
 using detail::kAreaCellM;
 using detail::kDeg;
+using detail::minorHorizontalExtent;
+using detail::Tread;
 
-/// Extent of the points' xy projection along their minor horizontal axis [m].
-double minorHorizontalExtent(const AnalysedCloud& cloud, const std::vector<int>& idx) {
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (int i : idx) mean += cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>();
-  mean /= static_cast<double>(idx.size());
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (int i : idx) {
-    const Eigen::Vector2d d = cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>() - mean;
-    cov += d * d.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-  const Eigen::Vector2d minor = eig.eigenvectors().col(0);
-  double lo = 1e300, hi = -1e300;
-  for (int i : idx) {
-    const double s = minor.dot(cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>());
-    lo = std::min(lo, s);
-    hi = std::max(hi, s);
-  }
-  return hi - lo;
-}
-
-/// Width of a plane: the 5th to 95th percentile spread of its points along their minor
 
 /// True if some point of b lies within about 0.1 m of a point of a.
 bool touches(const AnalysedCloud& cloud, const std::vector<int>& a, const std::vector<int>& b) {
@@ -312,222 +293,13 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
 }
 
 
-/// A tread: level points of one step; `segment` is its traversable segment, or -1 for a level
-/// patch of unsegmented points.
-struct Tread {
-  std::vector<int> indices;
-  double z = 0.0;
-  int segment = -1;
-};
-
-/// Unites the items of every 2D cell with those of its 8 neighbours (and of the cell itself
-/// with `own_cell`) for which `joins(a, b)` holds.
-template <typename Joins>
-void uniteNeighbours(const std::unordered_map<std::int64_t, std::vector<int>>& cells, bool own_cell,
-                     detail::DisjointSets* sets, Joins joins) {
-  for (const auto& [key, items] : cells) {
-    int x, y, z;
-    detail::cellCoords(key, &x, &y, &z);
-    for (int d = 0; d < 9; ++d) {
-      const auto it = cells.find(cellKey(x + d % 3 - 1, y + d / 3 - 1, 0));
-      if (it == cells.end() || (!own_cell && it->first == key)) continue;
-      for (int a : items) {
-        for (int b : it->second) {
-          if (a != b && joins(a, b)) sets->unite(a, b);
-        }
-      }
-    }
-  }
-}
-
-/// Median distance from a point to its nearest neighbour (over every 16th point) [m].
-double medianSpacing(const AnalysedCloud& cloud) {
-  const int k = cloud.neighbours_per_point;
-  if (k < 2 || cloud.points.empty()) return 0.0;
-  std::vector<double> d;
-  for (std::size_t i = 0; i < cloud.points.size(); i += 16) {
-    const int j = cloud.neighbours[i * static_cast<std::size_t>(k) + 1];
-    if (j >= 0) d.push_back((cloud.points[static_cast<std::size_t>(j)] - cloud.points[i]).norm());
-  }
-  if (d.empty()) return 0.0;
-  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
-  return d[d.size() / 2];
-}
-
-/// Level patches among the points: those whose normals lie within tread_normal_deg of vertical,
-/// split per column (0.1 m, wider on sparse clouds) into height levels and joined across neighbouring columns whose
-/// levels lie within tread_height_tol_m. Patches that are level and no deeper than a tread are
-/// returned, ordered by their first point.
-std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<int>& points, const StairConfig& config,
-                                double spacing_m, double max_depth_m) {
-  // Columns no narrower than the points' spacing, so that neighbouring points of a sparse
-  // cloud (a 0.15 m voxel map) fall in neighbouring columns.
-  const double cell = std::max(0.1, 1.25 * spacing_m);
-  const double min_nz = std::cos(config.tread_normal_deg * kDeg);
-  const double tol = config.tread_height_tol_m;
-  std::map<std::int64_t, std::vector<int>> columns;  // ordered: the same cloud gives the same patches
-  for (int i : points) {
-    const std::size_t u = static_cast<std::size_t>(i);
-    if (std::abs(cloud.normals[u].z()) < min_nz) continue;
-    columns[cellKey(cellIndex(cloud.points[u].x(), cell), cellIndex(cloud.points[u].y(), cell), 0)].push_back(i);
-  }
-  struct Level {
-    double z = 0.0;
-    std::vector<int> indices;
-  };
-  std::vector<Level> levels;
-  std::unordered_map<std::int64_t, std::vector<int>> column_levels;  // column -> slots in levels
-  for (auto& [key, idx] : columns) {
-    std::sort(idx.begin(), idx.end(), [&](int a, int b) {
-      return cloud.points[static_cast<std::size_t>(a)].z() < cloud.points[static_cast<std::size_t>(b)].z();
-    });
-    std::size_t first = 0;
-    for (std::size_t k = 1; k <= idx.size(); ++k) {
-      if (k < idx.size() && cloud.points[static_cast<std::size_t>(idx[k])].z() -
-                                    cloud.points[static_cast<std::size_t>(idx[k - 1])].z() <= tol) {
-        continue;
-      }
-      Level level;
-      level.indices.assign(idx.begin() + static_cast<long>(first), idx.begin() + static_cast<long>(k));
-      for (int i : level.indices) level.z += cloud.points[static_cast<std::size_t>(i)].z();
-      level.z /= static_cast<double>(level.indices.size());
-      column_levels[key].push_back(static_cast<int>(levels.size()));
-      levels.push_back(std::move(level));
-      first = k;
-    }
-  }
-  detail::DisjointSets sets(levels.size());
-  uniteNeighbours(column_levels, /*own_cell=*/false, &sets, [&](int a, int b) {
-    return std::abs(levels[static_cast<std::size_t>(a)].z - levels[static_cast<std::size_t>(b)].z) <= tol;
-  });
-  std::map<int, std::vector<int>> groups;  // root -> level slots
-  for (std::size_t k = 0; k < levels.size(); ++k) groups[sets.find(static_cast<int>(k))].push_back(static_cast<int>(k));
-  std::vector<Tread> patches;
-  for (const auto& [root, slots] : groups) {
-    PlaneCandidate p;
-    for (int s : slots) {
-      const auto& idx = levels[static_cast<std::size_t>(s)].indices;
-      p.indices.insert(p.indices.end(), idx.begin(), idx.end());
-    }
-    if (p.indices.size() < 10) continue;
-    std::sort(p.indices.begin(), p.indices.end());
-    detail::fitPlane(cloud, &p);
-    if (p.inclination_rad > 10.0 * kDeg) continue;
-    if (minorHorizontalExtent(cloud, p.indices) > max_depth_m) continue;
-    patches.push_back(Tread{std::move(p.indices), p.centroid.z(), -1});
-  }
-  std::sort(patches.begin(), patches.end(), [](const Tread& a, const Tread& b) { return a.indices[0] < b.indices[0]; });
-  return patches;
-}
-
-/// The normal of the plane through the centres of a flight's treads: their heights against
-/// their positions along the ascent, one point per tread (the plane through the middle of every
-/// riser). The orthogonal fit of all the points reads the treads' horizontal spread as noise
-/// and comes out a degree or two too shallow on short flights.
-Vec3 normalThroughTreadCentres(const AnalysedCloud& cloud, const PlaneCandidate& flight, const std::vector<Tread>& treads,
-                               const std::vector<int>& slots) {
-  const Vec3 ascent = ascentDirection(flight.normal);
-  if (ascent.isZero() || slots.size() < 2) return Vec3::Zero();
-  const Vec3 up = Vec3::UnitZ();
-  const Vec3 run = (ascent - up * ascent.z()).normalized();  // horizontal ascent direction
-  double su = 0, sz = 0, suu = 0, suz = 0;
-  for (int t : slots) {
-    Vec3 c = Vec3::Zero();
-    for (int i : treads[static_cast<std::size_t>(t)].indices) c += cloud.points[static_cast<std::size_t>(i)].cast<double>();
-    c /= static_cast<double>(treads[static_cast<std::size_t>(t)].indices.size());
-    const double u = run.dot(c);
-    su += u, sz += c.z(), suu += u * u, suz += u * c.z();
-  }
-  const double n = static_cast<double>(slots.size());
-  const double var = suu - su * su / n;
-  if (var < 1e-6) return Vec3::Zero();
-  const double slope = (suz - su * sz / n) / var;
-  return (up - slope * run).normalized();
-}
-
-/// Flights as chains of treads: treads within max_tread_gap_m of each other horizontally whose
-/// heights differ by a riser join one chain; a chain of at least min_treads distinct heights
-/// whose points fit an inclined plane like a sawtooth is a flight. Segments used are marked.
-std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const StairConfig& config,
-                                              const std::vector<Tread>& treads, std::vector<bool>* used_segment) {
-  const double cell = config.max_tread_gap_m;
-  std::unordered_map<std::int64_t, std::vector<int>> grid;  // cell -> tread slots
-  for (std::size_t t = 0; t < treads.size(); ++t) {
-    for (int i : treads[t].indices) {
-      const Point3f& q = cloud.points[static_cast<std::size_t>(i)];
-      auto& v = grid[cellKey(cellIndex(q.x(), cell), cellIndex(q.y(), cell), 0)];
-      if (v.empty() || v.back() != static_cast<int>(t)) v.push_back(static_cast<int>(t));
-    }
-  }
-  detail::DisjointSets sets(treads.size());
-  uniteNeighbours(grid, /*own_cell=*/true, &sets, [&](int a, int b) {
-    const double dz = std::abs(treads[static_cast<std::size_t>(a)].z - treads[static_cast<std::size_t>(b)].z);
-    return dz >= config.min_riser_m && dz <= config.max_riser_m;
-  });
-  std::map<int, std::vector<int>> chains;  // root -> tread slots
-  for (std::size_t t = 0; t < treads.size(); ++t) chains[sets.find(static_cast<int>(t))].push_back(static_cast<int>(t));
-  std::vector<PlaneCandidate> flights;
-  auto distinct_heights = [&](const std::vector<int>& slots) {
-    std::vector<double> zs;
-    for (int t : slots) zs.push_back(treads[static_cast<std::size_t>(t)].z);
-    std::sort(zs.begin(), zs.end());
-    int heights = zs.empty() ? 0 : 1;  // treads split by region growing share one height
-    for (std::size_t k = 1; k < zs.size(); ++k) heights += zs[k] - zs[k - 1] > config.min_riser_m / 2 ? 1 : 0;
-    return heights;
-  };
-  for (const auto& [root, members] : chains) {
-    std::vector<int> slots = members;
-    PlaneCandidate stair;
-    // A tread whose centre lies off the plane of the others (a patch of a landing or of a box
-    // beside the flight) leaves the chain, the worst first.
-    auto fit = [&](const std::vector<int>& chain, std::size_t skip, PlaneCandidate* plane) {
-      plane->indices.clear();
-      for (std::size_t k = 0; k < chain.size(); ++k) {
-        if (k == skip) continue;
-        const auto& idx = treads[static_cast<std::size_t>(chain[k])].indices;
-        plane->indices.insert(plane->indices.end(), idx.begin(), idx.end());
-      }
-      detail::fitPlane(cloud, plane);
-    };
-    while (slots.size() > 2 && distinct_heights(slots) >= config.min_treads) {
-      std::size_t worst = 0;
-      double worst_off = -1.0;
-      for (std::size_t k = 0; k < slots.size(); ++k) {
-        PlaneCandidate others, t;
-        fit(slots, k, &others);
-        t.indices = treads[static_cast<std::size_t>(slots[k])].indices;
-        detail::fitPlane(cloud, &t);
-        const double off = std::abs(others.normal.dot(t.centroid) - others.offset());
-        if (off > worst_off) worst_off = off, worst = k;
-      }
-      if (worst_off <= 0.5 * config.max_riser_m) break;
-      slots.erase(slots.begin() + static_cast<long>(worst));
-    }
-    fit(slots, slots.size(), &stair);
-    if (distinct_heights(slots) < config.min_treads) continue;
-    std::sort(stair.indices.begin(), stair.indices.end());
-    detail::fitPlane(cloud, &stair);
-    stair.kind = PlaneKind::kStair;
-    if (stair.inclination_rad > 50.0 * kDeg || stair.inclination_rad < 5.0 * kDeg) continue;  // not a flight after all
-    if (stair.rms_m > 0.5 * config.max_riser_m) continue;
-    for (int t : slots) {
-      const int seg = treads[static_cast<std::size_t>(t)].segment;
-      if (seg >= 0) (*used_segment)[static_cast<std::size_t>(seg)] = true;
-    }
-    stair.fixed_normal = normalThroughTreadCentres(cloud, stair, treads, slots);
-    detail::fitPlane(cloud, &stair);
-    flights.push_back(std::move(stair));
-  }
-  return flights;
-}
-
 }  // namespace
 
 int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, ClassifiedPlanes* planes) {
   std::vector<bool> remove_traversable(planes->traversable.size(), false);
   std::vector<bool> remove_vertical(planes->vertical.size(), false);
   // Tread segments: level and no deeper than a tread (judged before they absorb clutter).
-  const double spacing = medianSpacing(cloud);
+  const double spacing = detail::medianSpacing(cloud);
   const double max_depth = std::max(config.max_tread_depth_m, 5.0 * spacing);
   std::vector<int> tread_segments;
   for (std::size_t k = 0; k < planes->traversable.size(); ++k) {
@@ -558,10 +330,10 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
   // 1. Chains of treads; the points of the pool on a flight (its risers, the blurred edges of
   //    its steps) are the flight's.
   {
-    std::vector<Tread> patches = levelPatches(cloud, pool, config, spacing, max_depth);
+    std::vector<Tread> patches = detail::levelPatches(cloud, pool, config, spacing, max_depth);
     for (Tread& t : patches) treads.push_back(std::move(t));
   }
-  std::vector<PlaneCandidate> stairs = flightsFromTreads(cloud, config, treads, &remove_traversable);
+  std::vector<PlaneCandidate> stairs = detail::flightsFromTreads(cloud, config, treads, &remove_traversable);
   // The width of a chained flight is that of its treads; what it takes later beside them (the
   // edges of the slabs it meets, beyond its handrails) goes back to the clutter at the end.
   std::vector<FlightBox> widths;

@@ -1,0 +1,39 @@
+#pragma once
+// Stair flights as chains of treads (stage 3b, stair_flights.cpp): level patches of the points
+// region growing left over, chained step by step and fitted through the treads' centres.
+#include <vector>
+
+#include "planemap/compiler/cloud.hpp"
+#include "planemap/compiler/config.hpp"
+
+namespace planemap::compiler::detail {
+
+/// A tread: level points of one step; `segment` is its traversable segment, or -1 for a level
+/// patch of unsegmented points.
+struct Tread {
+  std::vector<int> indices;
+  double z = 0.0;
+  int segment = -1;
+};
+
+/// Extent of the points' xy projection along their minor horizontal axis [m].
+double minorHorizontalExtent(const AnalysedCloud& cloud, const std::vector<int>& idx);
+
+/// Median distance from a point to its nearest neighbour (over every 16th point) [m].
+double medianSpacing(const AnalysedCloud& cloud);
+
+/// Level patches among the points: those whose normals lie within tread_normal_deg of
+/// vertical, split per column (0.1 m, wider on sparse clouds) into height levels and joined
+/// across neighbouring columns whose levels lie within tread_height_tol_m. Patches that are
+/// level and no deeper than `max_depth_m` are returned, ordered by their first point.
+std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<int>& points, const StairConfig& config,
+                                double spacing_m, double max_depth_m);
+
+/// Flights as chains of treads: treads within max_tread_gap_m of each other horizontally whose
+/// heights differ by a riser join one chain; a chain of at least min_treads distinct heights
+/// whose points fit an inclined plane like a sawtooth is a flight, its inclination fitted
+/// through the treads' centres. The segments of the treads used are marked.
+std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const StairConfig& config,
+                                              const std::vector<Tread>& treads, std::vector<bool>* used_segment);
+
+}  // namespace planemap::compiler::detail
