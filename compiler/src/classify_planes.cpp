@@ -145,8 +145,24 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
       const PlaneCandidate& pb = tp[static_cast<std::size_t>(b)];
       if ((pa.kind == PlaneKind::kStair) != (pb.kind == PlaneKind::kStair)) continue;
       if (std::acos(std::min(1.0, std::abs(pa.normal.dot(pb.normal)))) > config.coplanar_angle_deg * kDeg) continue;
-      if (std::abs(pa.normal.dot(pb.centroid) - pa.offset()) > config.coplanar_offset_m) continue;
-      if (std::abs(pb.normal.dot(pa.centroid) - pb.offset()) > config.coplanar_offset_m) continue;
+      // Each one's centroid on the other's plane; for two floors, also enough: the smaller one's
+      // points on the larger one's plane (a floor piece tilted by a degree or two lies far off
+      // a large floor's plane at the large one's centroid, metres away).
+      const bool centroids = std::abs(pa.normal.dot(pb.centroid) - pa.offset()) <= config.coplanar_offset_m &&
+                             std::abs(pb.normal.dot(pa.centroid) - pb.offset()) <= config.coplanar_offset_m;
+      if (!centroids) {
+        if (pa.kind != PlaneKind::kFloor || pb.kind != PlaneKind::kFloor) continue;
+        const PlaneCandidate& big = pa.indices.size() >= pb.indices.size() ? pa : pb;
+        const PlaneCandidate& small = &big == &pa ? pb : pa;
+        std::size_t on = 0;
+        for (int i : small.indices) {
+          on += std::abs(big.normal.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>()) - big.offset()) <=
+                        config.coplanar_offset_m
+                    ? 1
+                    : 0;
+        }
+        if (on * 10 < small.indices.size() * 9) continue;
+      }
       sets.unite(a, b);
     }
     std::map<int, std::vector<int>> groups;
