@@ -154,14 +154,7 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
         if (pa.kind != PlaneKind::kFloor || pb.kind != PlaneKind::kFloor) continue;
         const PlaneCandidate& big = pa.indices.size() >= pb.indices.size() ? pa : pb;
         const PlaneCandidate& small = &big == &pa ? pb : pa;
-        std::size_t on = 0;
-        for (int i : small.indices) {
-          on += std::abs(big.normal.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>()) - big.offset()) <=
-                        config.coplanar_offset_m
-                    ? 1
-                    : 0;
-        }
-        if (on * 10 < small.indices.size() * 9) continue;
+        if (detail::fractionOnPlane(cloud, big, small.indices, config.coplanar_offset_m) < 0.9) continue;
       }
       sets.unite(a, b);
     }

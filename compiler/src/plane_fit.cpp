@@ -165,4 +165,26 @@ void absorbClutter(const AnalysedCloud& cloud, double floor_tol_m, double stair_
   absorbPoints(cloud, floor_tol_m, stair_tol_m, reach_cells, stair_reach_cells, &planes->traversable, &planes->clutter);
 }
 
+double fractionOnPlane(const AnalysedCloud& cloud, const PlaneCandidate& plane, const std::vector<int>& idx,
+                       double tolerance_m) {
+  if (idx.empty()) return 0.0;
+  std::size_t on = 0;
+  for (int i : idx) {
+    on += std::abs(plane.normal.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>()) - plane.offset()) <= tolerance_m ? 1 : 0;
+  }
+  return static_cast<double>(on) / static_cast<double>(idx.size());
+}
+
+void removePointsOf(const std::vector<PlaneCandidate>& planes, std::size_t num_points, std::vector<int>* points) {
+  std::vector<bool> taken(num_points, false);
+  for (const PlaneCandidate& p : planes) {
+    for (int i : p.indices) taken[static_cast<std::size_t>(i)] = true;
+  }
+  std::vector<int> rest;
+  for (int i : *points) {
+    if (!taken[static_cast<std::size_t>(i)]) rest.push_back(i);
+  }
+  points->swap(rest);
+}
+
 }  // namespace planemap::compiler::detail

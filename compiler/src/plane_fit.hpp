@@ -45,6 +45,13 @@ void absorbPoints(const AnalysedCloud& cloud, double floor_tol_m, double stair_t
 void absorbClutter(const AnalysedCloud& cloud, double floor_tol_m, double stair_tol_m, int reach_cells,
                    int stair_reach_cells, ClassifiedPlanes* planes);
 
+/// Fraction of the points within `tolerance_m` of the plane.
+double fractionOnPlane(const AnalysedCloud& cloud, const PlaneCandidate& plane, const std::vector<int>& idx,
+                       double tolerance_m);
+
+/// Removes from `points` every point of the planes.
+void removePointsOf(const std::vector<PlaneCandidate>& planes, std::size_t num_points, std::vector<int>* points);
+
 /// Union-find over n items.
 class DisjointSets {
  public:

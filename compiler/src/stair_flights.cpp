@@ -338,30 +338,16 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
   // edges of the slabs it meets, beyond its handrails) goes back to the clutter at the end.
   std::vector<FlightBox> widths;
   for (const PlaneCandidate& st : stairs) widths.emplace_back(cloud, st);
-  {
-    std::vector<bool> on_flight(cloud.points.size(), false);
-    for (const PlaneCandidate& st : stairs) {
-      for (int i : st.indices) on_flight[static_cast<std::size_t>(i)] = true;
-    }
-    std::vector<int> rest;
-    for (int i : pool) {
-      if (!on_flight[static_cast<std::size_t>(i)]) rest.push_back(i);
-    }
-    pool.swap(rest);
-  }
+  detail::removePointsOf(stairs, cloud.points.size(), &pool);
   for (PlaneCandidate& st : stairs) absorbInBox(cloud, 0.05, 0.6 * config.max_riser_m, &st, &pool);
   // 2. Stair-like planes in what is left.
   for (PlaneCandidate& st : stairsFromClutter(cloud, config, &pool)) stairs.push_back(std::move(st));
   {
+    detail::removePointsOf(stairs, cloud.points.size(), &planes->clutter);
     std::vector<bool> used(cloud.points.size(), false);
     for (const PlaneCandidate& st : stairs) {
       for (int i : st.indices) used[static_cast<std::size_t>(i)] = true;
     }
-    std::vector<int> rest;
-    for (int i : planes->clutter) {
-      if (!used[static_cast<std::size_t>(i)]) rest.push_back(i);
-    }
-    planes->clutter.swap(rest);
     // Segments that gave most of their points to a flight are gone; their rest is clutter.
     auto prune = [&](std::vector<PlaneCandidate>& segs, std::vector<bool>& removed) {
       for (std::size_t k = 0; k < segs.size(); ++k) {
@@ -392,14 +378,9 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
     bool joined = false;
     if (detail::projectedArea(cloud, p, kAreaCellM) < 1.0) {
       for (PlaneCandidate& stair : stairs) {
-        std::size_t near = 0;
-        for (int i : p.indices) {
-          near += std::abs(stair.normal.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>()) - stair.offset()) <=
-                          config.max_riser_m
-                      ? 1
-                      : 0;
+        if (detail::fractionOnPlane(cloud, stair, p.indices, config.max_riser_m) < 0.9 || !touches(cloud, stair.indices, p.indices)) {
+          continue;
         }
-        if (near * 10 < p.indices.size() * 9 || !touches(cloud, stair.indices, p.indices)) continue;
         stair.indices.insert(stair.indices.end(), p.indices.begin(), p.indices.end());
         joined = true;
         break;
@@ -422,6 +403,7 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
   // Edge points of treads and risers (blended normals) are left as clutter by region
   // growing: they belong to the flight.
   detail::absorbClutter(cloud, 0.0, config.max_riser_m * 0.6, 0, 2, planes);
+  // The flights are the last `found` planes, the chained ones (which have widths) first.
   for (std::size_t f = 0; f < widths.size(); ++f) {
     PlaneCandidate& p = planes->traversable[planes->traversable.size() - static_cast<std::size_t>(found) + f];
     std::vector<int> own;
@@ -435,6 +417,5 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
   std::sort(planes->clutter.begin(), planes->clutter.end());
   return found;
 }
-
 
 }  // namespace planemap::compiler

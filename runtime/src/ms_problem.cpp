@@ -391,6 +391,7 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
   std::vector<NodeEval> nodes;
   double plus[32], minus[32];
   Eigen::MatrixXd H;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;  // reused: no allocation per segment
   // The ESDF's own gradient is held at its value at x: the bilinear field is piecewise, its
   // curvature jumps between cells, and a difference across a cell edge would be meaningless.
   // Those rows contribute ∇E · ∇²P (the curvature of the integrated position) and nothing else.
@@ -426,7 +427,7 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
       // Newton): the sum is then positive semidefinite and Ipopt needs no inertia correction
       // (one factorisation per iteration, no heavy damping of the step). Clipping them to 0
       // instead stalls the spiral queries at the iteration limit.
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
+      eig.compute(H);
       H = eig.eigenvectors() * eig.eigenvalues().cwiseAbs().asDiagonal() * eig.eigenvectors().transpose();
     }
     double* v = values + s.hess_begin;
