@@ -141,10 +141,35 @@ TEST(RealData, MultilayerScene20PlatformReachableFromTheGround) {
   EXPECT_GE(raised, 1) << "no raised level near 3 m";
 }
 
-TEST(RealData, SpiralRampsCompile) {
+// A 0.2 m voxel map of two helical ramp towers: the ramps are terraces one voxel high, cut into
+// chains of inclined pieces joined along their seams. Plainly there (the data README: "several
+// levels up to about 21 m, a flat yard between"): the top level (a floor of 100 m^2 or more
+// above 19 m) is reachable from the yard (the largest floor) through the graph. Only the east
+// tower's is (docs/compiler-results.md): the west tower's ground floor is not joined to the yard.
+TEST(RealData, SpiralRampsTopLevelReachableFromTheYard) {
   REQUIRE_SHARED_DATA("spiral_ramps.pcd");
   const Map map = compile("spiral_ramps.pcd");
-  EXPECT_GE(map.planes.size(), 2u);
+  auto safeArea = [](const Plane& p) {
+    return static_cast<double>(std::count(p.grid.states.begin(), p.grid.states.end(), static_cast<std::uint8_t>(CellState::kSafe))) *
+           p.grid.resolution_m * p.grid.resolution_m;
+  };
+  int yard = -1;
+  double yard_area = 0.0;
+  std::vector<int> tops;
+  for (const Plane& p : map.planes) {
+    if (p.kind != PlaneKind::kFloor) continue;
+    if (safeArea(p) > yard_area) yard = p.id, yard_area = safeArea(p);
+    if (safeArea(p) >= 100.0 && p.world_from_plane.translation().z() > 19.0) tops.push_back(p.id);
+  }
+  ASSERT_GE(yard, 0) << "no floor";
+  ASSERT_FALSE(tops.empty()) << "no top level (a floor of 100 m^2 above 19 m)";
+  int ramps = 0;
+  for (const Plane& p : map.planes) ramps += p.kind == PlaneKind::kRamp ? 1 : 0;
+  EXPECT_GE(ramps, 20) << "the helices are not read as chains of ramp pieces";
+  const std::set<int> reach = reachablePlanes(map, yard);
+  int reached = 0;
+  for (int t : tops) reached += reach.count(t) ? 1 : 0;
+  EXPECT_GE(reached, 1) << "no top level is reachable from the yard; " << reach.size() << " planes are";
 }
 
 }  // namespace

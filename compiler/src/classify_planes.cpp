@@ -144,6 +144,8 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
       const PlaneCandidate& pa = tp[static_cast<std::size_t>(a)];
       const PlaneCandidate& pb = tp[static_cast<std::size_t>(b)];
       if ((pa.kind == PlaneKind::kStair) != (pb.kind == PlaneKind::kStair)) continue;
+      // Two planes fitted through their own treads or terraces were cut apart on purpose.
+      if (!pa.fixed_normal.isZero() && !pb.fixed_normal.isZero()) continue;
       if (std::acos(std::min(1.0, std::abs(pa.normal.dot(pb.normal)))) > config.coplanar_angle_deg * kDeg) continue;
       // Each one's centroid on the other's plane; for two floors, also enough: the smaller one's
       // points on the larger one's plane (a floor piece tilted by a degree or two lies far off
@@ -162,6 +164,10 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
     for (std::size_t k = 0; k < tp.size(); ++k) groups[sets.find(static_cast<int>(k))].push_back(static_cast<int>(k));
     std::vector<PlaneCandidate> merged;
     for (const auto& [root, members] : groups) {
+      if (members.size() == 1) {  // unchanged, its fitted normal included
+        merged.push_back(std::move(tp[static_cast<std::size_t>(root)]));
+        continue;
+      }
       PlaneCandidate p;
       p.kind = tp[static_cast<std::size_t>(root)].kind;
       for (int m : members) {

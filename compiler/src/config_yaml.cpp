@@ -61,6 +61,15 @@ std::vector<Binding> bindings() {
   PM_REAL("classify.min_plane_area_m2", classify.min_plane_area_m2, 0.0, 1000.0, "traversable planes smaller than this are clutter [m^2]");
   PM_REAL("classify.min_plane_width_m", classify.min_plane_width_m, 0.0, 100.0, "traversable planes narrower than this are clutter (wall tops) [m]");
   PM_REAL("classify.floor_max_deg", classify.floor_max_deg, 0.0, 30.0, "traversable planes flatter than this are floors, steeper ones ramps [deg]");
+  PM_REAL("terraces.max_quantum_m", terraces.max_quantum_m, 0.0, 2.0, "a cloud whose heights lie on a lattice with steps up to this is a voxel map, its ramps stored as terraces one step high (0 turns the stage off) [m]");
+  PM_REAL("terraces.min_quantum_m", terraces.min_quantum_m, 0.001, 2.0, "... with steps of at least this (an 8-bit height image's finer steps are not terraces) [m]");
+  PM_REAL("terraces.min_quantised_fraction", terraces.min_quantised_fraction, 0.5, 1.0, "the heights are quantised when this fraction of the points lie on the lattice");
+  PM_REAL("terraces.normal_deg", terraces.normal_deg, 0.0, 80.0, "terrace points have normals this close to vertical [deg]");
+  PM_REAL("terraces.min_step_length_m", terraces.min_step_length_m, 0.0, 100.0, "consecutive terraces of a ramp share a step edge at least this long [m]");
+  PM_REAL("terraces.min_tread_cells", terraces.min_tread_cells, 1.0, 100.0, "a ramp rises at most one step per this many lattice cells (steeper chains are left to the stair stage)");
+  PM_REAL("terraces.max_tread_depth_m", terraces.max_tread_depth_m, 0.0, 1000.0, "a terrace deeper than this (its smaller horizontal extent) is a floor or a landing where a ramp starts or ends, not one of its steps [m]");
+  PM_REAL("terraces.centre_tolerance", terraces.centre_tolerance, 0.0, 1.0, "a ramp piece's terraces lie within this fraction of a step of its plane, on average");
+  PM_REAL("terraces.surface_tolerance", terraces.surface_tolerance, 0.0, 2.0, "... and each of its points within half a step (the staircase) plus this fraction of a step (a curved ramp's twist)");
   PM_REAL("stairs.max_tread_depth_m", stairs.max_tread_depth_m, 0.05, 3.0, "treads are level segments at most this deep (on sparse clouds at least 5 point spacings: a voxelised ramp's steps are several voxels deep) [m]");
   PM_REAL("stairs.min_riser_m", stairs.min_riser_m, 0.0, 1.0, "adjacent treads differ in height by at least this [m]");
   PM_REAL("stairs.max_riser_m", stairs.max_riser_m, 0.01, 1.0, "... and by at most this [m]");
@@ -79,6 +88,8 @@ std::vector<Binding> bindings() {
   PM_REAL("connect.min_angle_deg", connect.min_angle_deg, 0.1, 90.0, "planes closer to parallel than this do not connect [deg]");
   PM_REAL("connect.min_length_m", connect.min_length_m, 0.0, 100.0, "shorter connection lines are dropped [m]");
   PM_REAL("connect.max_point_distance_m", connect.max_point_distance_m, 0.01, 5.0, "a connection needs points of both planes this close to it [m]");
+  PM_REAL("connect.seam_min_inclination_deg", connect.seam_min_inclination_deg, 0.0, 90.0, "two planes both inclined at least this but closer to parallel than connect.min_angle_deg (neighbouring pieces of a curved ramp) ... [deg]");
+  PM_REAL("connect.seam_height_tol_m", connect.seam_height_tol_m, 0.0, 1.0, "... join along the seam where their points meet, if their heights there differ by at most this on average [m]");
   PM_REAL("grid.resolution_m", grid.resolution_m, 0.01, 2.0, "grid cell size [m]");
   PM_INT("grid.fill_holes_cells", grid.fill_holes_cells, 0, 20, "morphological closing radius for the Safe mask [cells]");
   PM_REAL("grid.overlap_depth_m", grid.overlap_depth_m, 0.0, 20.0, "Overlap is marked this far past a connection line [m]");
@@ -199,6 +210,9 @@ Status validateConfig(const CompilerConfig& config) {
   }
   if (config.stairs.min_riser_m >= config.stairs.max_riser_m) {
     return Status(StatusCode::kInvalidArgument, "config stairs.min_riser_m must be below stairs.max_riser_m");
+  }
+  if (config.terraces.max_quantum_m > 0.0 && config.terraces.min_quantum_m > config.terraces.max_quantum_m) {
+    return Status(StatusCode::kInvalidArgument, "config terraces.min_quantum_m must not exceed terraces.max_quantum_m");
   }
   if (config.preanalyse.normal_neighbours > config.preanalyse.graph_neighbours) {
     return Status(StatusCode::kInvalidArgument, "config preanalyse.normal_neighbours must not exceed preanalyse.graph_neighbours");

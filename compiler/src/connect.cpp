@@ -1,9 +1,16 @@
 // Stage 5 (Adjacent, CalConnect): connection lines where two planes' boundaries intersect,
 // trimmed to where both planes have points near the line.
 #include <algorithm>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <unordered_map>
 
 #include "planemap/compiler/stages.hpp"
+#include "plane_fit.hpp"
 
 namespace planemap::compiler {
 namespace {
@@ -47,6 +54,125 @@ bool supportedRange(const Vec2List& pts, const Vec2& a, const Vec2& u, double di
   return smin <= smax;
 }
 
+/// Height of the plane at world (x, y).
+double planeHeightAt(const PlaneGeometry& P, const Vec2& xy) {
+  const Vec3 n = P.world_from_plane.linear().col(2);
+  const Vec3 o = P.world_from_plane.translation();
+  return o.z() - (n.x() * (xy.x() - o.x()) + n.y() * (xy.y() - o.y())) / n.z();
+}
+
+/// Two inclined planes too close to parallel for a stable intersection (neighbouring pieces of
+/// a curved ramp) join along their seam: where their points meet, if the two planes agree in
+/// height there. The line runs along the seam, at the mean of the two planes' heights.
+bool seamConnection(const PlaneGeometry& A, const PlaneGeometry& B, const ConnectConfig& config, Vec3* e0, Vec3* e1) {
+  const double c = config.max_point_distance_m;
+  auto world = [](const PlaneGeometry& P) {
+    std::vector<Vec3> w;
+    w.reserve(P.points2d.size());
+    for (const Vec2& p : P.points2d) w.push_back(P.world_from_plane * Vec3(p.x(), p.y(), 0.0));
+    return w;
+  };
+  const std::vector<Vec3> wa = world(A), wb = world(B);
+  if (wa.empty() || wb.empty()) return false;
+  Eigen::AlignedBox3d ba, bb;
+  for (const Vec3& p : wa) ba.extend(p);
+  for (const Vec3& p : wb) bb.extend(p);
+  ba.min().array() -= c;
+  ba.max().array() += c;
+  if (!ba.intersects(bb)) return false;
+  auto key = [c](const Vec3& p) {
+    return detail::cellKey(static_cast<int>(std::floor(p.x() / c)), static_cast<int>(std::floor(p.y() / c)),
+                     static_cast<int>(std::floor(p.z() / c)));
+  };
+  auto near = [&](const std::vector<Vec3>& from, const std::vector<Vec3>& to, std::vector<Vec2>* out) {
+    std::unordered_map<std::int64_t, std::vector<int>> cells;
+    for (std::size_t i = 0; i < to.size(); ++i) cells[key(to[i])].push_back(static_cast<int>(i));
+    for (const Vec3& p : from) {
+      const int x = static_cast<int>(std::floor(p.x() / c)), y = static_cast<int>(std::floor(p.y() / c)),
+                z = static_cast<int>(std::floor(p.z() / c));
+      bool hit = false;
+      for (int d = 0; d < 27 && !hit; ++d) {
+        const auto it = cells.find(detail::cellKey(x + d % 3 - 1, y + (d / 3) % 3 - 1, z + d / 9 - 1));
+        if (it == cells.end()) continue;
+        for (int j : it->second) {
+          if ((to[static_cast<std::size_t>(j)] - p).norm() <= c) {
+            hit = true;
+            break;
+          }
+        }
+      }
+      if (hit) out->push_back(p.head<2>());
+    }
+  };
+  std::vector<Vec2> seam;
+  near(wa, wb, &seam);
+  const std::size_t from_a = seam.size();
+  near(wb, wa, &seam);
+  if (from_a < 3 || seam.size() - from_a < 3) return false;
+  Vec2 mean = Vec2::Zero();
+  for (const Vec2& p : seam) {
+    mean += p;
+  }
+  mean /= static_cast<double>(seam.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const Vec2& p : seam) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  if (eig.eigenvalues()[1] < 4.0 * eig.eigenvalues()[0]) return false;  // a blob, not a seam
+  const Vec2 u = eig.eigenvectors().col(1);
+  double lo = 1e300, hi = -1e300;
+  for (const Vec2& p : seam) {
+    lo = std::min(lo, u.dot(p - mean));
+    hi = std::max(hi, u.dot(p - mean));
+  }
+  if (hi - lo < config.min_length_m) return false;
+  // The planes agree in the middle of the seam; towards its ends a curved ramp's pieces part
+  // (each is level across its own ascent, the ramp across the seam).
+  if (std::abs(planeHeightAt(A, mean) - planeHeightAt(B, mean)) > config.seam_height_tol_m) return false;
+  auto lift = [&](double t) {
+    const Vec2 xy = mean + t * u;
+    return Vec3(xy.x(), xy.y(), 0.5 * (planeHeightAt(A, xy) + planeHeightAt(B, xy)));
+  };
+  *e0 = lift(lo);
+  *e1 = lift(hi);
+  return true;
+}
+
+/// Two planes meeting in a crease: their intersection line, clipped to both polygons and to
+/// where both have points near it.
+bool creaseConnection(const PlaneGeometry& A, const PlaneGeometry& B, const ConnectConfig& config, Vec3* e0, Vec3* e1) {
+  const Vec3 na = A.world_from_plane.linear().col(2), nb = B.world_from_plane.linear().col(2);
+  Vec3 u = na.cross(nb);
+  if (u.norm() < std::sin(config.min_angle_deg * M_PI / 180.0)) return false;
+  u.normalize();
+  Mat3 M;
+  M.row(0) = na.transpose();
+  M.row(1) = nb.transpose();
+  M.row(2) = u.transpose();
+  const Vec3 rhs(na.dot(A.world_from_plane.translation()), nb.dot(B.world_from_plane.translation()), 0.0);
+  const Vec3 x0 = M.colPivHouseholderQr().solve(rhs);
+  // The same 3D line X(t) = x0 + t*u in each plane's frame: a + t*u2 (u2 has unit length).
+  const Isometry3 ia = A.world_from_plane.inverse(), ib = B.world_from_plane.inverse();
+  const Vec2 aa = (ia * x0).head<2>(), ua = (ia.linear() * u).head<2>();
+  const Vec2 ab = (ib * x0).head<2>(), ub = (ib.linear() * u).head<2>();
+  double a0, a1, b0, b1;
+  const bool dbg = getenv("CDBG") && ((std::abs(A.world_from_plane.translation().z() - 0.2) < 0.05 && std::abs(B.world_from_plane.translation().z() - 0.8) < 0.2) || (std::abs(B.world_from_plane.translation().z() - 0.2) < 0.05 && std::abs(A.world_from_plane.translation().z() - 0.8) < 0.2));
+  if (dbg) fprintf(stderr, "crease pair %.2f %.2f\n", A.world_from_plane.translation().z(), B.world_from_plane.translation().z());
+  if (!clipLine(A.polygon, aa, ua, &a0, &a1) || !clipLine(B.polygon, ab, ub, &b0, &b1)) { if (dbg) fprintf(stderr, " clip\n"); return false; }
+  double t0 = std::max(a0, b0), t1 = std::min(a1, b1);
+  if (t1 - t0 < config.min_length_m) return false;
+  double s0, s1, r0, r1;
+  if (dbg) fprintf(stderr, " clip range %.2f %.2f\n", t0, t1);
+  if (!supportedRange(A.points2d, aa, ua, config.max_point_distance_m, t0, t1, &s0, &s1)) { if (dbg) fprintf(stderr, " suppA\n"); return false; }
+  if (!supportedRange(B.points2d, ab, ub, config.max_point_distance_m, t0, t1, &r0, &r1)) { if (dbg) fprintf(stderr, " suppB\n"); return false; }
+  if (dbg) fprintf(stderr, " supp %.2f %.2f / %.2f %.2f\n", s0, s1, r0, r1);
+  t0 = std::max({t0, s0, r0});
+  t1 = std::min({t1, s1, r1});
+  if (t1 - t0 < config.min_length_m) return false;
+  *e0 = x0 + t0 * u;
+  *e1 = x0 + t1 * u;
+  return true;
+}
+
 }  // namespace
 
 std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, const ConnectConfig& config) {
@@ -55,31 +181,19 @@ std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, 
     for (std::size_t j = i + 1; j < planes.size(); ++j) {
       const PlaneGeometry& A = planes[i];
       const PlaneGeometry& B = planes[j];
-      const Vec3 na = A.world_from_plane.linear().col(2), nb = B.world_from_plane.linear().col(2);
-      Vec3 u = na.cross(nb);
-      if (u.norm() < std::sin(config.min_angle_deg * M_PI / 180.0)) continue;
-      u.normalize();
-      Mat3 M;
-      M.row(0) = na.transpose();
-      M.row(1) = nb.transpose();
-      M.row(2) = u.transpose();
-      const Vec3 rhs(na.dot(A.world_from_plane.translation()), nb.dot(B.world_from_plane.translation()), 0.0);
-      const Vec3 x0 = M.colPivHouseholderQr().solve(rhs);
-      // The same 3D line X(t) = x0 + t*u in each plane's frame: a + t*u2 (u2 has unit length).
-      const Isometry3 ia = A.world_from_plane.inverse(), ib = B.world_from_plane.inverse();
-      const Vec2 aa = (ia * x0).head<2>(), ua = (ia.linear() * u).head<2>();
-      const Vec2 ab = (ib * x0).head<2>(), ub = (ib.linear() * u).head<2>();
-      double a0, a1, b0, b1;
-      if (!clipLine(A.polygon, aa, ua, &a0, &a1) || !clipLine(B.polygon, ab, ub, &b0, &b1)) continue;
-      double t0 = std::max(a0, b0), t1 = std::min(a1, b1);
-      if (t1 - t0 < config.min_length_m) continue;
-      double s0, s1, r0, r1;
-      if (!supportedRange(A.points2d, aa, ua, config.max_point_distance_m, t0, t1, &s0, &s1)) continue;
-      if (!supportedRange(B.points2d, ab, ub, config.max_point_distance_m, t0, t1, &r0, &r1)) continue;
-      t0 = std::max({t0, s0, r0});
-      t1 = std::min({t1, s1, r1});
-      if (t1 - t0 < config.min_length_m) continue;
-      out.push_back(Connection{static_cast<int>(i), static_cast<int>(j), x0 + t0 * u, x0 + t1 * u});
+      Vec3 e0, e1;
+      if (creaseConnection(A, B, config, &e0, &e1)) {
+        out.push_back(Connection{static_cast<int>(i), static_cast<int>(j), e0, e1});
+        continue;
+      }
+      // Planes that do not meet in a crease, at least one of them inclined (neighbouring pieces
+      // of a curved ramp cross each other along the ramp, not across it; a shallow ramp meets
+      // a landing at an angle too small for a stable intersection), may join along their seam;
+      // never a stair, which is entered over its foot or top line.
+      if (A.kind == PlaneKind::kStair || B.kind == PlaneKind::kStair) continue;
+      const double level = std::cos(config.seam_min_inclination_deg * M_PI / 180.0);
+      if (A.world_from_plane.linear()(2, 2) >= level && B.world_from_plane.linear()(2, 2) >= level) continue;
+      if (seamConnection(A, B, config, &e0, &e1)) out.push_back(Connection{static_cast<int>(i), static_cast<int>(j), e0, e1});
     }
   }
   return out;

@@ -1,6 +1,7 @@
 #include "planemap/compiler/pipeline.hpp"
 
 #include <chrono>
+#include <sstream>
 
 #include "planemap/compiler/cloud_io.hpp"
 #include "planemap/compiler/config_yaml.hpp"
@@ -56,6 +57,19 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
   timer.finish("classify", std::to_string(planes.traversable.size()) + " traversable, " +
                                std::to_string(planes.vertical.size()) + " vertical, " +
                                std::to_string(planes.clutter.size()) + " clutter points");
+
+  timer.start();
+  {
+    const TerraceCounts t = mergeTerraceRamps(analysed, config.terraces, config.classify, &planes);
+    std::ostringstream summary;
+    if (t.quantum_m > 0.0) {
+      summary << "heights quantised in " << t.quantum_m << " m steps: " << t.terraces << " terraces, " << t.chains
+              << " chains, " << t.pieces << " ramp pieces";
+    } else {
+      summary << "heights not quantised, nothing to do";
+    }
+    timer.finish("terraces", summary.str());
+  }
 
   timer.start();
   report->stair_flights = mergeStairs(analysed, config.stairs, &planes);

@@ -37,6 +37,19 @@ struct ClassifyConfig {
   double floor_max_deg = 3.0;         ///< traversable planes flatter than this are floors, else ramps [deg]
 };
 
+/// Ramps of height-quantised clouds (voxel maps), read from terraces one quantum high.
+struct TerraceConfig {
+  double max_quantum_m = 0.5;         ///< height lattices with steps up to this are a voxel map's (0 turns the stage off) [m]
+  double min_quantum_m = 0.03;        ///< ... and at least this (an 8-bit height image's steps are finer) [m]
+  double min_quantised_fraction = 0.95; ///< the cloud is quantised when this fraction of its points lie on the lattice
+  double normal_deg = 40.0;           ///< terrace points have normals this close to vertical [deg]
+  double min_step_length_m = 0.8;     ///< consecutive terraces share a step at least this long [m]
+  double min_tread_cells = 6.0;       ///< a ramp's terraces are at least this many lattice cells deep (steeper ones are stairs)
+  double max_tread_depth_m = 8.0;     ///< a terrace deeper than this is a floor or a landing, not a step of a ramp [m]
+  double centre_tolerance = 0.25;     ///< a piece's terraces lie this fraction of a quantum from its plane on average
+  double surface_tolerance = 0.5;     ///< ... and every point within half a quantum (the staircase) plus this fraction of one
+};
+
 struct StairConfig {
   double max_tread_depth_m = 0.6;     ///< treads: horizontal segments at most this deep [m]
   double min_riser_m = 0.05;          ///< height difference of adjacent treads, at least [m]
@@ -65,6 +78,8 @@ struct ConnectConfig {
   double min_angle_deg = 4.0;         ///< planes closer to parallel than this do not connect [deg]
   double min_length_m = 0.4;          ///< shorter connection lines are dropped [m]
   double max_point_distance_m = 0.35; ///< a connection needs points of both planes this close to it [m]
+  double seam_min_inclination_deg = 1.0; ///< two planes inclined at least this, closer to parallel than min_angle_deg, ...
+  double seam_height_tol_m = 0.1;     ///< ... join along the seam where their points meet if their heights there agree this well [m]
 };
 
 struct GridConfig {
@@ -88,6 +103,7 @@ struct CompilerConfig {
   PreanalyseConfig preanalyse;
   SegmentConfig segment;
   ClassifyConfig classify;
+  TerraceConfig terraces;
   StairConfig stairs;
   MergeConfig merge;
   BoundaryConfig boundary;

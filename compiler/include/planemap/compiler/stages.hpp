@@ -20,6 +20,18 @@ Status segmentRegions(const AnalysedCloud& cloud, const SegmentConfig& config, S
 Status classifyPlanes(const AnalysedCloud& cloud, const Segments& segments, const ClassifyConfig& config,
                       ClassifiedPlanes* out);
 
+/// Ramps of a height-quantised cloud (a voxel map): chains of terraces one quantum apart are
+/// cut into inclined planar pieces (a curved ramp becomes connected planes). Does nothing
+/// when the heights are not quantised.
+struct TerraceCounts {
+  double quantum_m = 0.0;  ///< the height lattice's step, 0 when the cloud is not quantised
+  int terraces = 0;
+  int chains = 0;
+  int pieces = 0;
+};
+TerraceCounts mergeTerraceRamps(const AnalysedCloud& cloud, const TerraceConfig& config, const ClassifyConfig& classify,
+                                ClassifiedPlanes* planes);
+
 /// Merges the treads (and risers) of each stair flight into one inclined stair plane.
 /// Returns the number of flights found.
 int mergeStairs(const AnalysedCloud& cloud, const StairConfig& stairs,

@@ -1,0 +1,369 @@
+// Stage 3a (before the stair merge): ramps of height-quantised clouds. A voxel map stores a
+// ramp as terraces one voxel high: level patches whose heights step by exactly the quantum.
+// A one-voxel step is below the map's resolution, so a chain of such terraces is read as the
+// sloped surface it samples and cut into planar pieces (a curved ramp becomes a chain of
+// connected planes). Clouds whose heights are not quantised pass through untouched.
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+#include "planemap/compiler/stages.hpp"
+#include "plane_fit.hpp"
+#include "stair_chains.hpp"
+
+namespace planemap::compiler {
+namespace {
+
+using detail::kDeg;
+constexpr double kMaxDepthRatio = 3.0;  ///< the deepest terrace of a ramp piece at most this times the shallowest
+
+/// The step of the cloud's height lattice, or 0 when its heights are not quantised.
+double heightQuantum(const AnalysedCloud& cloud, const TerraceConfig& config, double* z0) {
+  if (cloud.points.empty() || config.max_quantum_m <= 0.0) return 0.0;
+  std::vector<std::int64_t> mm;
+  mm.reserve(cloud.points.size());
+  for (const Point3f& p : cloud.points) mm.push_back(std::llround(1000.0 * static_cast<double>(p.z())));
+  std::sort(mm.begin(), mm.end());
+  mm.erase(std::unique(mm.begin(), mm.end()), mm.end());
+  // A quantised cloud has few distinct heights; a scan has one per millimetre it spans.
+  if (mm.size() < 3 || mm.size() > 20000) return 0.0;
+  std::vector<std::int64_t> steps;
+  for (std::size_t i = 1; i < mm.size(); ++i) steps.push_back(mm[i] - mm[i - 1]);
+  std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
+  const double q = 1e-3 * static_cast<double>(steps[steps.size() / 2]);
+  if (q < config.min_quantum_m || q > config.max_quantum_m) return 0.0;
+  *z0 = 1e-3 * static_cast<double>(mm.front());
+  std::size_t on = 0;
+  for (const Point3f& p : cloud.points) {
+    const double r = (static_cast<double>(p.z()) - *z0) / q;
+    on += std::abs(r - std::round(r)) <= 0.05 ? 1 : 0;
+  }
+  return static_cast<double>(on) >= config.min_quantised_fraction * static_cast<double>(cloud.points.size()) ? q : 0.0;
+}
+
+/// A terrace: the level points of one lattice height, connected across neighbouring cells.
+struct Terrace {
+  std::vector<int> indices;
+  int level = 0;
+  int piece = -1;  // the ramp piece it became part of
+};
+
+/// The plane a run of terraces samples: level across its ascent, rising along it through the
+/// terraces' centres (a voxel map's terrace is centred on the ramp; a least-squares fit of the
+/// staircase itself is shallow by the factor 1 - 1/n^2 for n terraces, which leaves
+/// neighbouring pieces half a step apart at their seam), and how well it fits.
+struct RampFit {
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  // weighted mean of the terraces' centres
+  Eigen::Vector2d run = Eigen::Vector2d::UnitX();    // horizontal ascent direction
+  double z0 = 0.0, slope = 0.0;
+  double worst_centre_m = 0.0;  // largest |mean residual| of one terrace
+  double worst_point_m = 0.0;   // largest |residual| of one point
+  double height(const Point3f& p) const { return z0 + slope * run.dot(p.head<2>().cast<double>() - origin); }
+  double inclinationRad() const { return std::atan(std::abs(slope)); }
+  Vec3 normal() const { return Vec3(-slope * run.x(), -slope * run.y(), 1.0).normalized(); }
+};
+
+RampFit fitRamp(const AnalysedCloud& cloud, const std::vector<Terrace>& terraces, const std::vector<int>& chain,
+                std::size_t first, std::size_t last) {
+  RampFit f;
+  struct Centre {
+    Eigen::Vector2d xy = Eigen::Vector2d::Zero();
+    double z = 0.0, w = 0.0;
+  };
+  std::vector<Centre> centres;
+  double wsum = 0.0;
+  for (std::size_t k = first; k <= last; ++k) {
+    Centre c;
+    for (int i : terraces[static_cast<std::size_t>(chain[k])].indices) {
+      c.xy += cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>();
+      c.z += static_cast<double>(cloud.points[static_cast<std::size_t>(i)].z());
+    }
+    c.w = static_cast<double>(terraces[static_cast<std::size_t>(chain[k])].indices.size());
+    c.xy /= c.w;
+    c.z /= c.w;
+    f.origin += c.w * c.xy;
+    f.z0 += c.w * c.z;
+    wsum += c.w;
+    centres.push_back(c);
+  }
+  f.origin /= wsum;
+  f.z0 /= wsum;
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const Centre& c : centres) cov += c.w * (c.xy - f.origin) * (c.xy - f.origin).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  f.run = eig.eigenvectors().col(1);
+  double suu = 0.0, suz = 0.0;
+  for (const Centre& c : centres) {
+    const double u = f.run.dot(c.xy - f.origin);
+    suu += c.w * u * u;
+    suz += c.w * u * (c.z - f.z0);
+  }
+  f.slope = suu > 1e-9 ? suz / suu : 0.0;
+  if (f.slope < 0.0) f.run = -f.run, f.slope = -f.slope;
+  for (std::size_t k = first; k <= last; ++k) {
+    const Terrace& t = terraces[static_cast<std::size_t>(chain[k])];
+    double sum = 0.0;
+    for (int i : t.indices) {
+      const Point3f& p = cloud.points[static_cast<std::size_t>(i)];
+      const double r = static_cast<double>(p.z()) - f.height(p);
+      sum += r;
+      f.worst_point_m = std::max(f.worst_point_m, std::abs(r));
+    }
+    f.worst_centre_m = std::max(f.worst_centre_m, std::abs(sum / static_cast<double>(t.indices.size())));
+  }
+  return f;
+}
+
+}  // namespace
+
+TerraceCounts mergeTerraceRamps(const AnalysedCloud& cloud, const TerraceConfig& config, const ClassifyConfig& classify,
+                                ClassifiedPlanes* planes) {
+  TerraceCounts counts;
+  double z0 = 0.0;
+  const double q = heightQuantum(cloud, config, &z0);
+  if (q <= 0.0) return counts;
+  counts.quantum_m = q;
+  const double g = std::max(detail::medianSpacing(cloud), 1e-3);  // the lattice's horizontal step
+  // 1. Terraces: points with near-vertical normals (not in a wall), one lattice height,
+  //    connected across the 8 neighbouring cells.
+  std::vector<char> vertical(cloud.points.size(), 0);
+  for (const PlaneCandidate& p : planes->vertical) {
+    for (int i : p.indices) vertical[static_cast<std::size_t>(i)] = 1;
+  }
+  const double min_nz = std::cos(config.normal_deg * kDeg);
+  auto lattice = [&](const Point3f& p, int* ix, int* iy, int* iz) {
+    *ix = static_cast<int>(std::lround(p.x() / g));
+    *iy = static_cast<int>(std::lround(p.y() / g));
+    *iz = static_cast<int>(std::lround((static_cast<double>(p.z()) - z0) / q));
+  };
+  std::unordered_map<std::int64_t, std::vector<int>> cells;
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    if (vertical[i] || std::abs(cloud.normals[i].z()) < min_nz) continue;
+    int ix, iy, iz;
+    lattice(cloud.points[i], &ix, &iy, &iz);
+    cells[detail::cellKey(ix, iy, iz)].push_back(static_cast<int>(i));
+  }
+  std::vector<std::int64_t> keys;
+  keys.reserve(cells.size());
+  for (const auto& kv : cells) keys.push_back(kv.first);
+  std::sort(keys.begin(), keys.end());  // deterministic labels
+  std::unordered_map<std::int64_t, int> cell_slot;
+  for (std::size_t k = 0; k < keys.size(); ++k) cell_slot[keys[k]] = static_cast<int>(k);
+  detail::DisjointSets sets(keys.size());
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    int x, y, z;
+    detail::cellCoords(keys[k], &x, &y, &z);
+    for (int d = 0; d < 9; ++d) {
+      const auto it = cell_slot.find(detail::cellKey(x + d % 3 - 1, y + d / 3 - 1, z));
+      if (it != cell_slot.end()) sets.unite(static_cast<int>(k), it->second);
+    }
+  }
+  std::map<int, int> root_terrace;
+  std::vector<Terrace> terraces;
+  std::vector<int> cell_terrace(keys.size(), -1);
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const int root = sets.find(static_cast<int>(k));
+    auto it = root_terrace.find(root);
+    if (it == root_terrace.end()) {
+      it = root_terrace.emplace(root, static_cast<int>(terraces.size())).first;
+      terraces.emplace_back();
+      int x, y, z;
+      detail::cellCoords(keys[k], &x, &y, &z);
+      terraces.back().level = z;
+    }
+    cell_terrace[k] = it->second;
+    const std::vector<int>& idx = cells[keys[k]];
+    std::vector<int>& dst = terraces[static_cast<std::size_t>(it->second)].indices;
+    dst.insert(dst.end(), idx.begin(), idx.end());
+  }
+  counts.terraces = static_cast<int>(terraces.size());
+  // 2. Steps: cells of a terrace next to cells of a terrace one level up; a step's length is
+  //    how many cells of the lower terrace touch the upper one.
+  std::map<std::pair<int, int>, int> contact;  // (lower, upper) -> cells
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    int x, y, z;
+    detail::cellCoords(keys[k], &x, &y, &z);
+    int ups[8], n_up = 0;  // each lower cell counts once per upper terrace it touches
+    for (int d = 0; d < 9; ++d) {
+      if (d == 4) continue;
+      const auto it = cell_slot.find(detail::cellKey(x + d % 3 - 1, y + d / 3 - 1, z + 1));
+      if (it == cell_slot.end()) continue;
+      const int up = cell_terrace[static_cast<std::size_t>(it->second)];
+      if (std::find(ups, ups + n_up, up) != ups + n_up) continue;
+      ups[n_up++] = up;
+      ++contact[{cell_terrace[k], up}];
+    }
+  }
+  // 3. Chains: a terrace and the one above it are consecutive when each is the other's
+  //    longest step.
+  //    A terrace deeper than a tread (a floor, a landing) ends a chain.
+  const int min_contact = std::max(2, static_cast<int>(std::ceil(config.min_step_length_m / g)));
+  //    One shallower than min_tread_cells is a stair's tread, left to the stair stage.
+  std::vector<char> tread(terraces.size(), 0);
+  std::vector<double> depth(terraces.size(), 0.0);
+  for (std::size_t t = 0; t < terraces.size(); ++t) {
+    if (terraces[t].indices.size() < 3) continue;
+    depth[t] = detail::minorHorizontalExtent(cloud, terraces[t].indices);
+    tread[t] = depth[t] >= (config.min_tread_cells - 1.0) * g && depth[t] <= config.max_tread_depth_m;
+  }
+  std::vector<int> best_up(terraces.size(), -1), best_down(terraces.size(), -1);
+  std::vector<int> up_len(terraces.size(), 0), down_len(terraces.size(), 0);
+  for (const auto& [pair, cells_touching] : contact) {
+    const auto [lo, hi] = pair;
+    if (cells_touching < min_contact || !tread[static_cast<std::size_t>(lo)] || !tread[static_cast<std::size_t>(hi)]) continue;
+    // Equal steps: the larger terrace (a sliver a missing row of points cut off a terrace
+    // touches the next one as long as the terrace does).
+    auto better = [&](int cand, int cand_len, int cur, int cur_len) {
+      if (cand_len != cur_len) return cand_len > cur_len;
+      return terraces[static_cast<std::size_t>(cand)].indices.size() > terraces[static_cast<std::size_t>(cur)].indices.size();
+    };
+    const std::size_t l = static_cast<std::size_t>(lo), h = static_cast<std::size_t>(hi);
+    if (best_up[l] < 0 || better(hi, cells_touching, best_up[l], up_len[l])) up_len[l] = cells_touching, best_up[l] = hi;
+    if (best_down[h] < 0 || better(lo, cells_touching, best_down[h], down_len[h])) down_len[h] = cells_touching, best_down[h] = lo;
+  }
+  auto linkedUp = [&](int t) {
+    const int u = best_up[static_cast<std::size_t>(t)];
+    return u >= 0 && best_down[static_cast<std::size_t>(u)] == t ? u : -1;
+  };
+  std::vector<char> has_below(terraces.size(), 0);
+  for (std::size_t t = 0; t < terraces.size(); ++t) {
+    const int u = linkedUp(static_cast<int>(t));
+    if (u >= 0) has_below[static_cast<std::size_t>(u)] = 1;
+  }
+  // 4. Pieces: from the foot of each chain, as many consecutive terraces as one plane fits (each
+  //    terrace's mean height within centre_tolerance of it, every point within half a step
+  //    plus that), no steeper than a terrace min_tread_cells deep per step.
+  const double centre_tol = config.centre_tolerance * q;
+  const double max_incl = std::min(classify.max_traversable_deg * kDeg, std::atan(q / (config.min_tread_cells * g)));
+  std::vector<PlaneCandidate> pieces;
+  std::vector<RampFit> fits;
+  std::vector<std::vector<int>> piece_terraces;
+  for (std::size_t t0 = 0; t0 < terraces.size(); ++t0) {
+    if (has_below[t0] || linkedUp(static_cast<int>(t0)) < 0) continue;
+    std::vector<int> chain{static_cast<int>(t0)};
+    for (int u = linkedUp(static_cast<int>(t0)); u >= 0 && chain.size() <= terraces.size(); u = linkedUp(u)) chain.push_back(u);
+    ++counts.chains;
+    std::size_t i = 0;
+    while (i + 1 < chain.size()) {
+      std::size_t best = i;
+      RampFit best_fit;
+      double shallowest = depth[static_cast<std::size_t>(chain[i])], deepest = shallowest;
+      for (std::size_t j = i + 1; j < chain.size(); ++j) {
+        // One slope: the terraces of a piece are about equally deep (a landing is not a step).
+        shallowest = std::min(shallowest, depth[static_cast<std::size_t>(chain[j])]);
+        deepest = std::max(deepest, depth[static_cast<std::size_t>(chain[j])]);
+        if (deepest > kMaxDepthRatio * shallowest) break;
+        const RampFit f = fitRamp(cloud, terraces, chain, i, j);
+        if (f.worst_centre_m > centre_tol || f.worst_point_m > (0.5 + config.surface_tolerance) * q || f.inclinationRad() > max_incl) break;
+        best = j;
+        best_fit = f;
+      }
+      if (best == i) {
+        ++i;
+        continue;
+      }
+      std::vector<int> members(chain.begin() + static_cast<long>(i), chain.begin() + static_cast<long>(best) + 1);
+      PlaneCandidate p;
+      for (int m : members) {
+        terraces[static_cast<std::size_t>(m)].piece = static_cast<int>(pieces.size());
+        p.indices.insert(p.indices.end(), terraces[static_cast<std::size_t>(m)].indices.begin(),
+                         terraces[static_cast<std::size_t>(m)].indices.end());
+      }
+      pieces.push_back(std::move(p));
+      fits.push_back(best_fit);
+      piece_terraces.push_back(std::move(members));
+      i = best + 1;
+    }
+  }
+  if (pieces.empty()) return counts;
+  // 5. Where a piece meets a terrace that stays level (the yard it starts from, a landing), the
+  //    slope it samples begins half a step inside that terrace: the points there within half a
+  //    step of the piece's plane, beside the piece, are the piece's.
+  std::map<int, std::vector<int>> neighbours_of;  // terrace -> terraces it shares a step with
+  for (const auto& [pair, cells_touching] : contact) {
+    if (cells_touching < min_contact) continue;
+    neighbours_of[pair.first].push_back(pair.second);
+    neighbours_of[pair.second].push_back(pair.first);
+  }
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const RampFit& f = fits[k];
+    const Vec3 n = f.normal();
+    Eigen::Vector2d across(-n.y(), n.x());
+    if (across.norm() < 1e-9) continue;
+    across.normalize();
+    double lo = 1e300, hi = -1e300;
+    for (int i : pieces[k].indices) {
+      const double w = across.dot(cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>());
+      lo = std::min(lo, w);
+      hi = std::max(hi, w);
+    }
+    const std::vector<int>& members = piece_terraces[k];
+    for (int end : {members.front(), members.back()}) {
+      for (int nb : neighbours_of[end]) {
+        Terrace& t = terraces[static_cast<std::size_t>(nb)];
+        if (t.piece >= 0 || std::abs(t.level - terraces[static_cast<std::size_t>(end)].level) != 1) continue;
+        std::vector<int> keep;
+        for (int i : t.indices) {
+          const Point3f& p = cloud.points[static_cast<std::size_t>(i)];
+          const double w = across.dot(p.head<2>().cast<double>());
+          // Below the piece's end the slope lies above the terrace, above it below.
+          const double above = (f.height(p) - static_cast<double>(p.z())) * (t.level < terraces[static_cast<std::size_t>(end)].level ? 1.0 : -1.0);
+          if (w >= lo && w <= hi && above >= 0.0 && above <= 0.5 * q + 1e-3) {
+            pieces[k].indices.push_back(i);
+          } else {
+            keep.push_back(i);
+          }
+        }
+        t.indices.swap(keep);
+      }
+    }
+  }
+  // 6. The pieces take their points from the planes and the clutter they were in; a plane
+  //    left smaller than a plane may be goes to the clutter.
+  std::vector<char> taken(cloud.points.size(), 0);
+  for (const PlaneCandidate& p : pieces) {
+    for (int i : p.indices) taken[static_cast<std::size_t>(i)] = 1;
+  }
+  std::vector<PlaneCandidate> kept;
+  for (PlaneCandidate& p : planes->traversable) {
+    std::vector<int> rest;
+    for (int i : p.indices) {
+      if (!taken[static_cast<std::size_t>(i)]) rest.push_back(i);
+    }
+    if (rest.size() == p.indices.size()) {
+      kept.push_back(std::move(p));
+      continue;
+    }
+    p.indices.swap(rest);
+    if (p.indices.empty()) continue;
+    detail::fitPlane(cloud, &p);
+    if (detail::projectedArea(cloud, p, detail::kAreaCellM) < classify.min_plane_area_m2) {
+      planes->clutter.insert(planes->clutter.end(), p.indices.begin(), p.indices.end());
+    } else {
+      kept.push_back(std::move(p));
+    }
+  }
+  planes->traversable.swap(kept);
+  std::vector<int> clutter;
+  for (int i : planes->clutter) {
+    if (!taken[static_cast<std::size_t>(i)]) clutter.push_back(i);
+  }
+  std::sort(clutter.begin(), clutter.end());
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    PlaneCandidate& p = pieces[k];
+    std::sort(p.indices.begin(), p.indices.end());
+    p.fixed_normal = fits[k].normal();
+    detail::fitPlane(cloud, &p);
+    p.kind = p.inclination_rad < classify.floor_max_deg * kDeg ? PlaneKind::kFloor : PlaneKind::kRamp;
+  }
+  // The sawtooth's corners the normal filter left in the clutter lie on the pieces too.
+  detail::absorbPoints(cloud, 0.5 * q + 0.02, 0.5 * q + 0.02, 3, 3, &pieces, &clutter);
+  planes->clutter.swap(clutter);
+  counts.pieces = static_cast<int>(pieces.size());
+  for (PlaneCandidate& p : pieces) planes->traversable.push_back(std::move(p));
+  return counts;
+}
+
+}  // namespace planemap::compiler

@@ -1,0 +1,150 @@
+// The terrace stage against a ramp whose truth is known: a straight ramp and a helical one,
+// sampled on a 0.2 m lattice with their heights rounded to 0.2 m steps, as a voxel map stores
+// them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "planemap/compiler/config.hpp"
+#include "planemap/compiler/pipeline.hpp"
+
+namespace planemap::compiler {
+namespace {
+
+constexpr double kQ = 0.2;  // lattice step, horizontal and vertical [m]
+
+double quantised(double z) { return kQ * std::round(z / kQ); }
+
+/// A yard (z 0, x in [-10, 0)) and a landing (z = rise, x in [10, 20)), both 10 m square and so
+/// deeper than any terrace of a ramp (terraces.max_tread_depth_m), joined by a ramp 4 m wide
+/// rising `rise` over x in [0, 10).
+PointCloud straightRamp(double rise) {
+  PointCloud c;
+  for (int i = -50; i < 100; ++i) {
+    for (int j = -15; j <= 35; ++j) {
+      const double x = i * kQ, y = j * kQ;
+      const bool on_ramp = x >= 0.0 && x < 10.0;
+      if (on_ramp && (y < 0.0 || y > 4.0)) continue;
+      const double z = x < 0 ? 0.0 : x < 10.0 ? rise * x / 10.0 : rise;
+      c.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(quantised(z)));
+    }
+  }
+  return c;
+}
+
+Map compile(const PointCloud& cloud, const CompilerConfig& config = CompilerConfig{}) {
+  Map map;
+  CompileReport report;
+  const Status s = compileCloud(cloud, config, &map, &report, nullptr);
+  EXPECT_TRUE(s.ok()) << s.message();
+  return map;
+}
+
+bool joined(const Map& map, int a, int b) {
+  for (const Connection& c : map.connections) {
+    if ((c.plane_a == a && c.plane_b == b) || (c.plane_a == b && c.plane_b == a)) return true;
+  }
+  return false;
+}
+
+TEST(TerraceRamps, QuantisedStraightRampIsOneRampJoiningYardAndLanding) {
+  const double rise = 1.0;  // 5.7 deg, terraces 2 m (10 cells) deep
+  const Map map = compile(straightRamp(rise));
+  int ramp = -1, yard = -1, landing = -1;
+  for (const Plane& p : map.planes) {
+    const double z = p.world_from_plane.translation().z();
+    if (p.kind == PlaneKind::kRamp) {
+      EXPECT_EQ(ramp, -1) << "more than one ramp plane";
+      ramp = p.id;
+      EXPECT_NEAR(p.inclination_rad, std::atan(rise / 10.0), 0.5 * M_PI / 180.0);
+      // Ascent along +x: the plane's x axis points up the slope.
+      const Vec3 ax = p.world_from_plane.linear().col(0);
+      EXPECT_GT(ax.x(), 0.99);
+      // The plane passes through the middle of the staircase: height rise/2 at x = 5.
+      const Vec3 n = p.world_from_plane.linear().col(2), o = p.world_from_plane.translation();
+      const double z_at_5 = o.z() - (n.x() * (5.0 - o.x()) + n.y() * (2.0 - o.y())) / n.z();
+      EXPECT_NEAR(z_at_5, 0.5 * rise, 0.05);
+    } else if (std::abs(z) < 0.05) {
+      yard = p.id;
+    } else if (std::abs(z - rise) < 0.05) {
+      landing = p.id;
+    }
+  }
+  ASSERT_GE(ramp, 0) << "no ramp plane";
+  ASSERT_GE(yard, 0);
+  ASSERT_GE(landing, 0);
+  EXPECT_TRUE(joined(map, ramp, yard));
+  EXPECT_TRUE(joined(map, ramp, landing));
+  EXPECT_GE(map.edges.size(), 1u) << "no way across the ramp in the graph";
+}
+
+TEST(TerraceRamps, WithTheStageOffTheTerracesStayLevel) {
+  CompilerConfig config;
+  config.terraces.max_quantum_m = 0.0;
+  const Map map = compile(straightRamp(1.0), config);
+  for (const Plane& p : map.planes) EXPECT_NE(p.kind, PlaneKind::kRamp) << "plane " << p.id;
+}
+
+TEST(TerraceRamps, SteepStaircaseIsLeftToTheStairStage) {
+  // 2 m over 10 m in 0.2 m steps: terraces 5 cells deep, shallower than min_tread_cells.
+  const Map map = compile(straightRamp(2.0));
+  for (const Plane& p : map.planes) EXPECT_NE(p.kind, PlaneKind::kRamp) << "plane " << p.id;
+}
+
+TEST(TerraceRamps, HelicalRampIsAChainOfConnectedPieces) {
+  // A half-turn helix of radius 8-12 m rising 2.4 m (4.4 deg at r = 10 m), from a yard at z 0
+  // (y < 0, x > 0) to a landing at 2.4 m (y < 0, x < 0), both 10 m deep.
+  PointCloud c;
+  for (int i = -80; i <= 80; ++i) {
+    for (int j = -50; j <= 65; ++j) {
+      const double x = i * kQ, y = j * kQ, r = std::hypot(x, y);
+      double z;
+      if (y < 0.0 && y >= -10.0 && x > 5.0 && x < 15.0) {
+        z = 0.0;
+      } else if (y < 0.0 && y >= -10.0 && x < -5.0 && x > -15.0) {
+        z = 2.4;
+      } else if (y >= 0.0 && r >= 8.0 && r <= 12.0) {
+        z = 2.4 * std::atan2(y, x) / M_PI;
+      } else {
+        continue;
+      }
+      c.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(quantised(z)));
+    }
+  }
+  const Map map = compile(c);
+  int yard = -1, landing = -1, ramps = 0;
+  for (const Plane& p : map.planes) {
+    const double z = p.world_from_plane.translation().z();
+    if (p.kind == PlaneKind::kRamp) ++ramps;
+    else if (std::abs(z) < 0.05) yard = p.id;
+    else if (std::abs(z - 2.4) < 0.05) landing = p.id;
+  }
+  ASSERT_GE(yard, 0);
+  ASSERT_GE(landing, 0);
+  EXPECT_GE(ramps, 2) << "a curved ramp needs several planar pieces";
+  // Yard to landing through the graph.
+  std::vector<bool> seen(map.vertices.size(), false);
+  std::vector<int> stack;
+  for (std::size_t v = 0; v < map.vertices.size(); ++v) {
+    const Connection& k = map.connections[static_cast<std::size_t>(map.vertices[v].connection)];
+    if (k.plane_a == yard || k.plane_b == yard) seen[v] = true, stack.push_back(static_cast<int>(v));
+  }
+  while (!stack.empty()) {
+    const int v = stack.back();
+    stack.pop_back();
+    for (const GraphEdge& e : map.edges) {
+      const int w = e.vertex_a == v ? e.vertex_b : e.vertex_b == v ? e.vertex_a : -1;
+      if (w >= 0 && !seen[static_cast<std::size_t>(w)]) seen[static_cast<std::size_t>(w)] = true, stack.push_back(w);
+    }
+  }
+  bool reached = false;
+  for (std::size_t v = 0; v < map.vertices.size(); ++v) {
+    const Connection& k = map.connections[static_cast<std::size_t>(map.vertices[v].connection)];
+    reached |= seen[v] && (k.plane_a == landing || k.plane_b == landing);
+  }
+  EXPECT_TRUE(reached) << "the landing is not reachable from the yard (" << ramps << " ramp pieces, "
+                       << map.connections.size() << " connections, " << map.edges.size() << " edges)";
+}
+
+}  // namespace
+}  // namespace planemap::compiler
