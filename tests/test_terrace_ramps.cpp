@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "graph_reach.hpp"
 #include "planemap/compiler/config.hpp"
 #include "planemap/compiler/pipeline.hpp"
 
@@ -122,26 +123,7 @@ TEST(TerraceRamps, HelicalRampIsAChainOfConnectedPieces) {
   ASSERT_GE(yard, 0);
   ASSERT_GE(landing, 0);
   EXPECT_GE(ramps, 2) << "a curved ramp needs several planar pieces";
-  // Yard to landing through the graph.
-  std::vector<bool> seen(map.vertices.size(), false);
-  std::vector<int> stack;
-  for (std::size_t v = 0; v < map.vertices.size(); ++v) {
-    const Connection& k = map.connections[static_cast<std::size_t>(map.vertices[v].connection)];
-    if (k.plane_a == yard || k.plane_b == yard) seen[v] = true, stack.push_back(static_cast<int>(v));
-  }
-  while (!stack.empty()) {
-    const int v = stack.back();
-    stack.pop_back();
-    for (const GraphEdge& e : map.edges) {
-      const int w = e.vertex_a == v ? e.vertex_b : e.vertex_b == v ? e.vertex_a : -1;
-      if (w >= 0 && !seen[static_cast<std::size_t>(w)]) seen[static_cast<std::size_t>(w)] = true, stack.push_back(w);
-    }
-  }
-  bool reached = false;
-  for (std::size_t v = 0; v < map.vertices.size(); ++v) {
-    const Connection& k = map.connections[static_cast<std::size_t>(map.vertices[v].connection)];
-    reached |= seen[v] && (k.plane_a == landing || k.plane_b == landing);
-  }
+  const bool reached = reachablePlanes(map, yard).count(landing) > 0;
   EXPECT_TRUE(reached) << "the landing is not reachable from the yard (" << ramps << " ramp pieces, "
                        << map.connections.size() << " connections, " << map.edges.size() << " edges)";
 }
