@@ -10,6 +10,7 @@
 #include "planemap/common/geometry.hpp"
 #include "planemap/compiler/stages.hpp"
 #include "plane_fit.hpp"
+#include "stair_chains.hpp"
 
 namespace planemap::compiler {
 namespace {
@@ -140,12 +141,14 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
   {
     const std::vector<int> labels = labelPoints(cloud.points.size(), tp);
     detail::DisjointSets sets(tp.size());
-    for (const auto& [a, b] : detail::adjacentLabels(cloud, labels, config.adjacency_m)) {
+    // Neighbouring points of a sparse cloud (a voxel map) lie a spacing apart.
+    const double adjacency = std::max(config.adjacency_m, 1.5 * detail::medianSpacing(cloud));
+    for (const auto& [a, b] : detail::adjacentLabels(cloud, labels, adjacency)) {
       const PlaneCandidate& pa = tp[static_cast<std::size_t>(a)];
       const PlaneCandidate& pb = tp[static_cast<std::size_t>(b)];
       if ((pa.kind == PlaneKind::kStair) != (pb.kind == PlaneKind::kStair)) continue;
-      // Two planes fitted through their own treads or terraces were cut apart on purpose.
-      if (!pa.fixed_normal.isZero() && !pb.fixed_normal.isZero()) continue;
+      // Two ramp pieces fitted through their own terraces were cut apart on purpose.
+      if (pa.kind != PlaneKind::kStair && !pa.fixed_normal.isZero() && !pb.fixed_normal.isZero()) continue;
       if (std::acos(std::min(1.0, std::abs(pa.normal.dot(pb.normal)))) > config.coplanar_angle_deg * kDeg) continue;
       // Each one's centroid on the other's plane; for two floors, also enough: the smaller one's
       // points on the larger one's plane (a floor piece tilted by a degree or two lies far off
@@ -164,7 +167,9 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
     for (std::size_t k = 0; k < tp.size(); ++k) groups[sets.find(static_cast<int>(k))].push_back(static_cast<int>(k));
     std::vector<PlaneCandidate> merged;
     for (const auto& [root, members] : groups) {
-      if (members.size() == 1) {  // unchanged, its fitted normal included
+      // A ramp piece alone stays as it is, its normal fitted through its terraces' centres
+      // included (a fit of the staircase itself is shallow). A stair is refitted, as before.
+      if (members.size() == 1 && tp[static_cast<std::size_t>(root)].kind != PlaneKind::kStair) {
         merged.push_back(std::move(tp[static_cast<std::size_t>(root)]));
         continue;
       }

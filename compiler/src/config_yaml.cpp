@@ -88,7 +88,7 @@ std::vector<Binding> bindings() {
   PM_REAL("connect.min_angle_deg", connect.min_angle_deg, 0.1, 90.0, "planes closer to parallel than this do not connect [deg]");
   PM_REAL("connect.min_length_m", connect.min_length_m, 0.0, 100.0, "shorter connection lines are dropped [m]");
   PM_REAL("connect.max_point_distance_m", connect.max_point_distance_m, 0.01, 5.0, "a connection needs points of both planes this close to it [m]");
-  PM_REAL("connect.seam_min_inclination_deg", connect.seam_min_inclination_deg, 0.0, 90.0, "two planes both inclined at least this but closer to parallel than connect.min_angle_deg (neighbouring pieces of a curved ramp) ... [deg]");
+  PM_REAL("connect.seam_min_inclination_deg", connect.seam_min_inclination_deg, 0.0, 90.0, "two planes, neither a stair and one inclined at least this, that do not meet in a crease (neighbouring pieces of a curved ramp, a shallow ramp and its landing) ... [deg]");
   PM_REAL("connect.seam_height_tol_m", connect.seam_height_tol_m, 0.0, 1.0, "... join along the seam where their points meet, if their heights there differ by at most this on average [m]");
   PM_REAL("grid.resolution_m", grid.resolution_m, 0.01, 2.0, "grid cell size [m]");
   PM_INT("grid.fill_holes_cells", grid.fill_holes_cells, 0, 20, "morphological closing radius for the Safe mask [cells]");

@@ -61,9 +61,10 @@ double planeHeightAt(const PlaneGeometry& P, const Vec2& xy) {
   return o.z() - (n.x() * (xy.x() - o.x()) + n.y() * (xy.y() - o.y())) / n.z();
 }
 
-/// Two inclined planes too close to parallel for a stable intersection (neighbouring pieces of
-/// a curved ramp) join along their seam: where their points meet, if the two planes agree in
-/// height there. The line runs along the seam, at the mean of the two planes' heights.
+/// Two planes that meet without a crease (neighbouring pieces of a curved ramp, a shallow ramp
+/// and its landing) join along their seam: where their points come within
+/// max_point_distance_m of each other, if the seam is elongated and the two planes agree in
+/// height at its middle. The line runs along the seam, at the mean of the two planes' heights.
 bool seamConnection(const PlaneGeometry& A, const PlaneGeometry& B, const ConnectConfig& config, Vec3* e0, Vec3* e1) {
   const double c = config.max_point_distance_m;
   auto world = [](const PlaneGeometry& P) {

@@ -78,7 +78,7 @@ struct ConnectConfig {
   double min_angle_deg = 4.0;         ///< planes closer to parallel than this do not connect [deg]
   double min_length_m = 0.4;          ///< shorter connection lines are dropped [m]
   double max_point_distance_m = 0.35; ///< a connection needs points of both planes this close to it [m]
-  double seam_min_inclination_deg = 1.0; ///< two planes inclined at least this, closer to parallel than min_angle_deg, ...
+  double seam_min_inclination_deg = 3.0; ///< two planes, one inclined at least this, that do not meet in a crease ...
   double seam_height_tol_m = 0.1;     ///< ... join along the seam where their points meet if their heights there agree this well [m]
 };
 
