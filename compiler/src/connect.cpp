@@ -182,19 +182,23 @@ std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, 
     for (std::size_t j = i + 1; j < planes.size(); ++j) {
       const PlaneGeometry& A = planes[i];
       const PlaneGeometry& B = planes[j];
-      Vec3 e0, e1;
-      if (creaseConnection(A, B, config, &e0, &e1)) {
-        out.push_back(Connection{static_cast<int>(i), static_cast<int>(j), e0, e1});
-        continue;
-      }
+      Vec3 e0, e1, s0, s1;
+      const bool crease = creaseConnection(A, B, config, &e0, &e1);
       // Planes that do not meet in a crease, at least one of them inclined (neighbouring pieces
       // of a curved ramp cross each other along the ramp, not across it; a shallow ramp meets
       // a landing at an angle too small for a stable intersection), may join along their seam;
-      // never a stair, which is entered over its foot or top line.
-      if (A.kind == PlaneKind::kStair || B.kind == PlaneKind::kStair) continue;
+      // so may two whose crease is clipped to a stub less than half the seam's length (the
+      // crease of two pieces of a curved ramp crosses the seam). Never a stair, which is
+      // entered over its foot or top line.
       const double level = std::cos(config.seam_min_inclination_deg * M_PI / 180.0);
-      if (A.world_from_plane.linear()(2, 2) >= level && B.world_from_plane.linear()(2, 2) >= level) continue;
-      if (seamConnection(A, B, config, &e0, &e1)) out.push_back(Connection{static_cast<int>(i), static_cast<int>(j), e0, e1});
+      const bool seam_allowed = A.kind != PlaneKind::kStair && B.kind != PlaneKind::kStair &&
+                                (A.world_from_plane.linear()(2, 2) < level || B.world_from_plane.linear()(2, 2) < level);
+      if (seam_allowed && seamConnection(A, B, config, &s0, &s1) &&
+          (!crease || (e1 - e0).norm() < 0.5 * (s1 - s0).norm())) {
+        out.push_back(Connection{static_cast<int>(i), static_cast<int>(j), s0, s1});
+      } else if (crease) {
+        out.push_back(Connection{static_cast<int>(i), static_cast<int>(j), e0, e1});
+      }
     }
   }
   return out;
