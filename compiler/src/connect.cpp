@@ -61,26 +61,36 @@ double planeHeightAt(const PlaneGeometry& P, const Vec2& xy) {
   return o.z() - (n.x() * (xy.x() - o.x()) + n.y() * (xy.y() - o.y())) / n.z();
 }
 
+/// A plane's points in world coordinates and their bounding box.
+struct WorldPoints {
+  std::vector<Vec3> points;
+  Eigen::AlignedBox3d box;
+};
+
+WorldPoints worldPoints(const PlaneGeometry& P) {
+  WorldPoints w;
+  w.points.reserve(P.points2d.size());
+  for (const Vec2& p : P.points2d) {
+    w.points.push_back(P.world_from_plane * Vec3(p.x(), p.y(), 0.0));
+    w.box.extend(w.points.back());
+  }
+  return w;
+}
+
 /// Two planes that meet without a crease (neighbouring pieces of a curved ramp, a shallow ramp
 /// and its landing) join along their seam: where their points come within
 /// max_point_distance_m of each other, if the seam is elongated and the two planes agree in
 /// height at its middle. The line runs along the seam, at the mean of the two planes' heights.
-bool seamConnection(const PlaneGeometry& A, const PlaneGeometry& B, const ConnectConfig& config, Vec3* e0, Vec3* e1) {
+bool seamConnection(const PlaneGeometry& A, const PlaneGeometry& B, const WorldPoints& world_a,
+                    const WorldPoints& world_b, const ConnectConfig& config, Vec3* e0, Vec3* e1) {
   const double c = config.max_point_distance_m;
-  auto world = [](const PlaneGeometry& P) {
-    std::vector<Vec3> w;
-    w.reserve(P.points2d.size());
-    for (const Vec2& p : P.points2d) w.push_back(P.world_from_plane * Vec3(p.x(), p.y(), 0.0));
-    return w;
-  };
-  const std::vector<Vec3> wa = world(A), wb = world(B);
+  const std::vector<Vec3>& wa = world_a.points;
+  const std::vector<Vec3>& wb = world_b.points;
   if (wa.empty() || wb.empty()) return false;
-  Eigen::AlignedBox3d ba, bb;
-  for (const Vec3& p : wa) ba.extend(p);
-  for (const Vec3& p : wb) bb.extend(p);
+  Eigen::AlignedBox3d ba = world_a.box;
   ba.min().array() -= c;
   ba.max().array() += c;
-  if (!ba.intersects(bb)) return false;
+  if (!ba.intersects(world_b.box)) return false;
   auto key = [c](const Vec3& p) {
     return detail::cellKey(static_cast<int>(std::floor(p.x() / c)), static_cast<int>(std::floor(p.y() / c)),
                      static_cast<int>(std::floor(p.z() / c)));
@@ -178,6 +188,9 @@ bool creaseConnection(const PlaneGeometry& A, const PlaneGeometry& B, const Conn
 
 std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, const ConnectConfig& config) {
   std::vector<Connection> out;
+  std::vector<WorldPoints> world;
+  world.reserve(planes.size());
+  for (const PlaneGeometry& p : planes) world.push_back(worldPoints(p));
   for (std::size_t i = 0; i < planes.size(); ++i) {
     for (std::size_t j = i + 1; j < planes.size(); ++j) {
       const PlaneGeometry& A = planes[i];
@@ -193,7 +206,7 @@ std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, 
       const double level = std::cos(config.seam_min_inclination_deg * M_PI / 180.0);
       const bool seam_allowed = A.kind != PlaneKind::kStair && B.kind != PlaneKind::kStair &&
                                 (A.world_from_plane.linear()(2, 2) < level || B.world_from_plane.linear()(2, 2) < level);
-      if (seam_allowed && seamConnection(A, B, config, &s0, &s1) &&
+      if (seam_allowed && seamConnection(A, B, world[i], world[j], config, &s0, &s1) &&
           (!crease || (e1 - e0).norm() < 0.5 * (s1 - s0).norm())) {
         out.push_back(Connection{static_cast<int>(i), static_cast<int>(j), s0, s1});
       } else if (crease) {
