@@ -411,15 +411,20 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
     const Segment& s = segments_[static_cast<std::size_t>(k)];
     const int n = static_cast<int>(s.local.size());
     H.setZero(n, n);
+    // Forward differences (n + 1 gradient evaluations) by default; central ones (2n) on request.
+    const bool central = config_.central_differences;
+    if (!central) segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, &nodes, minus);
     for (int j = 0; j < n; ++j) {
       const std::size_t gj = static_cast<std::size_t>(s.local[static_cast<std::size_t>(j)]);
-      const double h = 1e-5 * std::max(1.0, std::abs(x[gj]));
+      const double h = (central ? 1e-5 : 1e-6) * std::max(1.0, std::abs(x[gj]));
       xs[gj] = x[gj] + h;
       segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, &nodes, plus);
-      xs[gj] = x[gj] - h;
-      segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, &nodes, minus);
+      if (central) {
+        xs[gj] = x[gj] - h;
+        segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, &nodes, minus);
+      }
       xs[gj] = x[gj];
-      for (int i = 0; i < n; ++i) H(i, j) = (plus[i] - minus[i]) / (2.0 * h);
+      for (int i = 0; i < n; ++i) H(i, j) = (plus[i] - minus[i]) / (central ? 2.0 * h : h);
     }
     H = 0.5 * (H + H.transpose()).eval();
     if (config_.convex_hessian) {

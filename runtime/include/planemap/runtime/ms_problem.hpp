@@ -53,8 +53,9 @@ class MsProblem {
   void constraints(const double* x, double* g, double* jacobian_values) const;
   void jacobianStructure(int* rows, int* cols) const;
   /// Hessian of the Lagrangian σ f + Σ λ_r g_r, lower triangle, one dense block per segment
-  /// (blocks overlap at shared knots; Ipopt sums duplicate entries). The values are central
-  /// differences of the analytic gradients, segment by segment.
+  /// (blocks overlap at shared knots; Ipopt sums duplicate entries). The values are forward
+  /// differences of the analytic gradients, segment by segment (central ones with
+  /// optimizer.central_differences).
   int numHessianNonzeros() const { return static_cast<int>(hess_rows_.size()); }
   void hessianStructure(int* rows, int* cols) const;
   void hessianValues(const double* x, double sigma, const double* lambda, double* values) const;
