@@ -49,7 +49,7 @@ struct OptimizerConfig {
   double constraint_tolerance = 1e-5;   ///< Ipopt's constr_viol_tol [m, normalised constraints]
   bool convex_hessian = true;           ///< each segment's Hessian block with its negative eigenvalues flipped (positive semidefinite)
   bool central_differences = false;     ///< Hessian by central differences of the analytic gradients (2n gradient evaluations per segment); false: forward (n + 1)
-  bool exact_hessian = true;            ///< Newton steps with the Hessian (central differences of the analytic
+  bool exact_hessian = true;            ///< Newton steps with the Hessian (differences of the analytic
                                         ///< gradients); false: Ipopt's limited-memory approximation
   int lbfgs_history = 6;                ///< limited-memory Hessian history
   bool print_ipopt = false;             ///< Ipopt's own log on stdout
