@@ -116,53 +116,47 @@ RampFit fitRamp(const AnalysedCloud& cloud, const std::vector<Terrace>& terraces
   return f;
 }
 
-}  // namespace
+/// The cells of the lattice that hold terrace points, and the terrace of each.
+struct TerraceGrid {
+  std::vector<std::int64_t> keys;                  // sorted cell keys (x, y, level)
+  std::unordered_map<std::int64_t, int> slot;      // key -> index into keys
+  std::vector<int> terrace;                        // per cell: its terrace
+};
 
-TerraceCounts mergeTerraceRamps(const AnalysedCloud& cloud, const TerraceConfig& config, const ClassifyConfig& classify,
-                                ClassifiedPlanes* planes) {
-  TerraceCounts counts;
-  double z0 = 0.0;
-  const double q = heightQuantum(cloud, config, &z0);
-  if (q <= 0.0) return counts;
-  counts.quantum_m = q;
-  const double g = std::max(detail::medianSpacing(cloud), 1e-3);  // the lattice's horizontal step
-  // 1. Terraces: points with near-vertical normals (not in a wall), one lattice height,
-  //    connected across the 8 neighbouring cells.
+/// Stage step 1. Terraces: points with near-vertical normals (not in a wall), one lattice
+/// height, connected across the 8 neighbouring cells.
+std::vector<Terrace> buildTerraces(const AnalysedCloud& cloud, const ClassifiedPlanes& planes, const TerraceConfig& config,
+                                   double q, double z0, double g, TerraceGrid* grid) {
   std::vector<char> vertical(cloud.points.size(), 0);
-  for (const PlaneCandidate& p : planes->vertical) {
+  for (const PlaneCandidate& p : planes.vertical) {
     for (int i : p.indices) vertical[static_cast<std::size_t>(i)] = 1;
   }
   const double min_nz = std::cos(config.normal_deg * kDeg);
-  auto lattice = [&](const Point3f& p, int* ix, int* iy, int* iz) {
-    *ix = static_cast<int>(std::lround(p.x() / g));
-    *iy = static_cast<int>(std::lround(p.y() / g));
-    *iz = static_cast<int>(std::lround((static_cast<double>(p.z()) - z0) / q));
-  };
   std::unordered_map<std::int64_t, std::vector<int>> cells;
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     if (vertical[i] || std::abs(cloud.normals[i].z()) < min_nz) continue;
-    int ix, iy, iz;
-    lattice(cloud.points[i], &ix, &iy, &iz);
-    cells[detail::cellKey(ix, iy, iz)].push_back(static_cast<int>(i));
+    const Point3f& p = cloud.points[i];
+    cells[detail::cellKey(static_cast<int>(std::lround(p.x() / g)), static_cast<int>(std::lround(p.y() / g)),
+                          static_cast<int>(std::lround((static_cast<double>(p.z()) - z0) / q)))]
+        .push_back(static_cast<int>(i));
   }
-  std::vector<std::int64_t> keys;
+  std::vector<std::int64_t>& keys = grid->keys;
   keys.reserve(cells.size());
   for (const auto& kv : cells) keys.push_back(kv.first);
   std::sort(keys.begin(), keys.end());  // deterministic labels
-  std::unordered_map<std::int64_t, int> cell_slot;
-  for (std::size_t k = 0; k < keys.size(); ++k) cell_slot[keys[k]] = static_cast<int>(k);
+  for (std::size_t k = 0; k < keys.size(); ++k) grid->slot[keys[k]] = static_cast<int>(k);
   detail::DisjointSets sets(keys.size());
   for (std::size_t k = 0; k < keys.size(); ++k) {
     int x, y, z;
     detail::cellCoords(keys[k], &x, &y, &z);
     for (int d = 0; d < 9; ++d) {
-      const auto it = cell_slot.find(detail::cellKey(x + d % 3 - 1, y + d / 3 - 1, z));
-      if (it != cell_slot.end()) sets.unite(static_cast<int>(k), it->second);
+      const auto it = grid->slot.find(detail::cellKey(x + d % 3 - 1, y + d / 3 - 1, z));
+      if (it != grid->slot.end()) sets.unite(static_cast<int>(k), it->second);
     }
   }
   std::map<int, int> root_terrace;
   std::vector<Terrace> terraces;
-  std::vector<int> cell_terrace(keys.size(), -1);
+  grid->terrace.assign(keys.size(), -1);
   for (std::size_t k = 0; k < keys.size(); ++k) {
     const int root = sets.find(static_cast<int>(k));
     auto it = root_terrace.find(root);
@@ -173,52 +167,58 @@ TerraceCounts mergeTerraceRamps(const AnalysedCloud& cloud, const TerraceConfig&
       detail::cellCoords(keys[k], &x, &y, &z);
       terraces.back().level = z;
     }
-    cell_terrace[k] = it->second;
+    grid->terrace[k] = it->second;
     const std::vector<int>& idx = cells[keys[k]];
     std::vector<int>& dst = terraces[static_cast<std::size_t>(it->second)].indices;
     dst.insert(dst.end(), idx.begin(), idx.end());
   }
-  counts.terraces = static_cast<int>(terraces.size());
-  // 2. Steps: cells of a terrace next to cells of a terrace one level up; a step's length is
-  //    how many cells of the lower terrace touch the upper one.
-  std::map<std::pair<int, int>, int> contact;  // (lower, upper) -> cells
-  for (std::size_t k = 0; k < keys.size(); ++k) {
+  return terraces;
+}
+
+/// Stage step 2. Steps: cells of a terrace next to cells of a terrace one level up; a step's
+/// length is how many cells of the lower terrace touch the upper one. (lower, upper) -> cells.
+std::map<std::pair<int, int>, int> stepLengths(const TerraceGrid& grid) {
+  std::map<std::pair<int, int>, int> contact;
+  for (std::size_t k = 0; k < grid.keys.size(); ++k) {
     int x, y, z;
-    detail::cellCoords(keys[k], &x, &y, &z);
+    detail::cellCoords(grid.keys[k], &x, &y, &z);
     int ups[8], n_up = 0;  // each lower cell counts once per upper terrace it touches
     for (int d = 0; d < 9; ++d) {
       if (d == 4) continue;
-      const auto it = cell_slot.find(detail::cellKey(x + d % 3 - 1, y + d / 3 - 1, z + 1));
-      if (it == cell_slot.end()) continue;
-      const int up = cell_terrace[static_cast<std::size_t>(it->second)];
+      const auto it = grid.slot.find(detail::cellKey(x + d % 3 - 1, y + d / 3 - 1, z + 1));
+      if (it == grid.slot.end()) continue;
+      const int up = grid.terrace[static_cast<std::size_t>(it->second)];
       if (std::find(ups, ups + n_up, up) != ups + n_up) continue;
       ups[n_up++] = up;
-      ++contact[{cell_terrace[k], up}];
+      ++contact[{grid.terrace[k], up}];
     }
   }
-  // 3. Chains: a terrace and the one above it are consecutive when each is the other's
-  //    longest step.
-  //    A terrace deeper than a tread (a floor, a landing) ends a chain.
-  const int min_contact = std::max(2, static_cast<int>(std::ceil(config.min_step_length_m / g)));
-  //    One shallower than min_tread_cells is a stair's tread, left to the stair stage.
+  return contact;
+}
+
+/// Stage step 3. Chains, from their foot up: a terrace and the one above it are consecutive
+/// when each is the other's longest step. Only treads chain: a terrace deeper than
+/// max_tread_depth_m is a floor or a landing, one shallower than min_tread_cells a stair's
+/// tread (left to the stair stage).
+std::vector<std::vector<int>> chainTerraces(const std::vector<Terrace>& terraces, const std::vector<double>& depth,
+                                            const std::map<std::pair<int, int>, int>& contact, int min_contact,
+                                            const TerraceConfig& config, double g) {
   std::vector<char> tread(terraces.size(), 0);
-  std::vector<double> depth(terraces.size(), 0.0);
   for (std::size_t t = 0; t < terraces.size(); ++t) {
-    if (terraces[t].indices.size() < 3) continue;
-    depth[t] = detail::minorHorizontalExtent(cloud, terraces[t].indices);
-    tread[t] = depth[t] >= (config.min_tread_cells - 1.0) * g && depth[t] <= config.max_tread_depth_m;
+    tread[t] = terraces[t].indices.size() >= 3 && depth[t] >= (config.min_tread_cells - 1.0) * g &&
+               depth[t] <= config.max_tread_depth_m;
   }
   std::vector<int> best_up(terraces.size(), -1), best_down(terraces.size(), -1);
   std::vector<int> up_len(terraces.size(), 0), down_len(terraces.size(), 0);
+  // Equal steps: the larger terrace (a sliver a missing row of points cut off a terrace
+  // touches the next one as long as the terrace does).
+  auto better = [&](int cand, int cand_len, int cur, int cur_len) {
+    if (cand_len != cur_len) return cand_len > cur_len;
+    return terraces[static_cast<std::size_t>(cand)].indices.size() > terraces[static_cast<std::size_t>(cur)].indices.size();
+  };
   for (const auto& [pair, cells_touching] : contact) {
     const auto [lo, hi] = pair;
     if (cells_touching < min_contact || !tread[static_cast<std::size_t>(lo)] || !tread[static_cast<std::size_t>(hi)]) continue;
-    // Equal steps: the larger terrace (a sliver a missing row of points cut off a terrace
-    // touches the next one as long as the terrace does).
-    auto better = [&](int cand, int cand_len, int cur, int cur_len) {
-      if (cand_len != cur_len) return cand_len > cur_len;
-      return terraces[static_cast<std::size_t>(cand)].indices.size() > terraces[static_cast<std::size_t>(cur)].indices.size();
-    };
     const std::size_t l = static_cast<std::size_t>(lo), h = static_cast<std::size_t>(hi);
     if (best_up[l] < 0 || better(hi, cells_touching, best_up[l], up_len[l])) up_len[l] = cells_touching, best_up[l] = hi;
     if (best_down[h] < 0 || better(lo, cells_touching, best_down[h], down_len[h])) down_len[h] = cells_touching, best_down[h] = lo;
@@ -232,86 +232,103 @@ TerraceCounts mergeTerraceRamps(const AnalysedCloud& cloud, const TerraceConfig&
     const int u = linkedUp(static_cast<int>(t));
     if (u >= 0) has_below[static_cast<std::size_t>(u)] = 1;
   }
-  // 4. Pieces: from the foot of each chain, as many consecutive terraces as one plane fits (each
-  //    terrace's mean height within centre_tolerance of it, every point within half a step
-  //    plus that), no steeper than a terrace min_tread_cells deep per step.
-  const double centre_tol = config.centre_tolerance * q;
-  const double max_incl = std::min(classify.max_traversable_deg * kDeg, std::atan(q / (config.min_tread_cells * g)));
-  std::vector<PlaneCandidate> pieces;
-  std::vector<RampFit> fits;
-  std::vector<std::vector<int>> piece_terraces;
+  std::vector<std::vector<int>> chains;
   for (std::size_t t0 = 0; t0 < terraces.size(); ++t0) {
     if (has_below[t0] || linkedUp(static_cast<int>(t0)) < 0) continue;
     std::vector<int> chain{static_cast<int>(t0)};
-    for (int u = linkedUp(static_cast<int>(t0)); u >= 0 && chain.size() <= terraces.size(); u = linkedUp(u)) chain.push_back(u);
-    ++counts.chains;
-    std::size_t i = 0;
-    while (i + 1 < chain.size()) {
-      std::size_t best = i;
-      RampFit best_fit;
-      double shallowest = depth[static_cast<std::size_t>(chain[i])], deepest = shallowest;
-      for (std::size_t j = i + 1; j < chain.size(); ++j) {
-        // One slope: the terraces of a piece are about equally deep (a landing is not a step).
-        shallowest = std::min(shallowest, depth[static_cast<std::size_t>(chain[j])]);
-        deepest = std::max(deepest, depth[static_cast<std::size_t>(chain[j])]);
-        if (deepest > kMaxDepthRatio * shallowest) break;
-        const RampFit f = fitRamp(cloud, terraces, chain, i, j);
-        if (f.worst_centre_m > centre_tol || f.worst_point_m > (0.5 + config.surface_tolerance) * q || f.inclinationRad() > max_incl) break;
-        best = j;
-        best_fit = f;
-      }
-      if (best == i) {
-        ++i;
-        continue;
-      }
-      std::vector<int> members(chain.begin() + static_cast<long>(i), chain.begin() + static_cast<long>(best) + 1);
-      PlaneCandidate p;
-      for (int m : members) {
-        terraces[static_cast<std::size_t>(m)].piece = static_cast<int>(pieces.size());
-        p.indices.insert(p.indices.end(), terraces[static_cast<std::size_t>(m)].indices.begin(),
-                         terraces[static_cast<std::size_t>(m)].indices.end());
-      }
-      pieces.push_back(std::move(p));
-      fits.push_back(best_fit);
-      piece_terraces.push_back(std::move(members));
-      i = best + 1;
-    }
+    for (int u = linkedUp(static_cast<int>(t0)); u >= 0; u = linkedUp(u)) chain.push_back(u);  // levels rise: no cycle
+    chains.push_back(std::move(chain));
   }
-  if (pieces.empty()) return counts;
-  // 5. Where a piece meets a terrace that stays level (the yard it starts from, a landing), the
-  //    slope it samples begins half a step inside that terrace: the points there within half a
-  //    step of the piece's plane, beside the piece, are the piece's.
+  return chains;
+}
+
+/// A ramp piece: its terraces (in chain order), its points and its fitted plane.
+struct Piece {
+  std::vector<int> terraces;
+  PlaneCandidate plane;
+  RampFit fit;
+};
+
+/// Stage step 4. Each chain cut, from its foot, into pieces of as many consecutive terraces as
+/// one plane fits: each terrace's mean height within centre_tolerance of a step of it, every
+/// point within half a step plus surface_tolerance, the terraces about equally deep (one
+/// slope; a landing is not a step), no steeper than min_tread_cells cells per step.
+void cutIntoPieces(const AnalysedCloud& cloud, const std::vector<int>& chain, const std::vector<double>& depth,
+                   const TerraceConfig& config, const ClassifyConfig& classify, double q, double g,
+                   std::vector<Terrace>* terraces, std::vector<Piece>* pieces) {
+  const double centre_tol = config.centre_tolerance * q;
+  const double max_incl = std::min(classify.max_traversable_deg * kDeg, std::atan(q / (config.min_tread_cells * g)));
+  std::size_t i = 0;
+  while (i + 1 < chain.size()) {
+    std::size_t best = i;
+    RampFit best_fit;
+    double shallowest = depth[static_cast<std::size_t>(chain[i])], deepest = shallowest;
+    for (std::size_t j = i + 1; j < chain.size(); ++j) {
+      shallowest = std::min(shallowest, depth[static_cast<std::size_t>(chain[j])]);
+      deepest = std::max(deepest, depth[static_cast<std::size_t>(chain[j])]);
+      if (deepest > kMaxDepthRatio * shallowest) break;
+      const RampFit f = fitRamp(cloud, *terraces, chain, i, j);
+      if (f.worst_centre_m > centre_tol || f.worst_point_m > (0.5 + config.surface_tolerance) * q ||
+          f.inclinationRad() > max_incl) {
+        break;
+      }
+      best = j;
+      best_fit = f;
+    }
+    if (best == i) {
+      ++i;
+      continue;
+    }
+    Piece piece;
+    piece.terraces.assign(chain.begin() + static_cast<long>(i), chain.begin() + static_cast<long>(best) + 1);
+    piece.fit = best_fit;
+    for (int m : piece.terraces) {
+      Terrace& t = (*terraces)[static_cast<std::size_t>(m)];
+      t.piece = static_cast<int>(pieces->size());
+      piece.plane.indices.insert(piece.plane.indices.end(), t.indices.begin(), t.indices.end());
+    }
+    pieces->push_back(std::move(piece));
+    i = best + 1;
+  }
+}
+
+/// Stage step 5. Where a piece meets a terrace that stays level (the yard it starts from, a
+/// landing), the slope it samples runs on half a step into that terrace: the terrace's points
+/// there, beside the piece, on the piece's side of where its plane meets their level, are the
+/// piece's.
+void takeEndStrips(const AnalysedCloud& cloud, const std::map<std::pair<int, int>, int>& contact, int min_contact,
+                   double q, std::vector<Terrace>* terraces, std::vector<Piece>* pieces) {
   std::map<int, std::vector<int>> neighbours_of;  // terrace -> terraces it shares a step with
   for (const auto& [pair, cells_touching] : contact) {
     if (cells_touching < min_contact) continue;
     neighbours_of[pair.first].push_back(pair.second);
     neighbours_of[pair.second].push_back(pair.first);
   }
-  for (std::size_t k = 0; k < pieces.size(); ++k) {
-    const RampFit& f = fits[k];
+  for (Piece& piece : *pieces) {
+    const RampFit& f = piece.fit;
     const Vec3 n = f.normal();
     Eigen::Vector2d across(-n.y(), n.x());
     if (across.norm() < 1e-9) continue;
     across.normalize();
     double lo = 1e300, hi = -1e300;
-    for (int i : pieces[k].indices) {
+    for (int i : piece.plane.indices) {
       const double w = across.dot(cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>());
       lo = std::min(lo, w);
       hi = std::max(hi, w);
     }
-    const std::vector<int>& members = piece_terraces[k];
-    for (int end : {members.front(), members.back()}) {
+    for (int end : {piece.terraces.front(), piece.terraces.back()}) {
+      const int end_level = (*terraces)[static_cast<std::size_t>(end)].level;
       for (int nb : neighbours_of[end]) {
-        Terrace& t = terraces[static_cast<std::size_t>(nb)];
-        if (t.piece >= 0 || std::abs(t.level - terraces[static_cast<std::size_t>(end)].level) != 1) continue;
+        Terrace& t = (*terraces)[static_cast<std::size_t>(nb)];
+        if (t.piece >= 0 || std::abs(t.level - end_level) != 1) continue;
         std::vector<int> keep;
         for (int i : t.indices) {
           const Point3f& p = cloud.points[static_cast<std::size_t>(i)];
           const double w = across.dot(p.head<2>().cast<double>());
           // Below the piece's end the slope lies above the terrace, above it below.
-          const double above = (f.height(p) - static_cast<double>(p.z())) * (t.level < terraces[static_cast<std::size_t>(end)].level ? 1.0 : -1.0);
+          const double above = (f.height(p) - static_cast<double>(p.z())) * (t.level < end_level ? 1.0 : -1.0);
           if (w >= lo && w <= hi && above >= 0.0 && above <= 0.5 * q + 1e-3) {
-            pieces[k].indices.push_back(i);
+            piece.plane.indices.push_back(i);
           } else {
             keep.push_back(i);
           }
@@ -320,11 +337,15 @@ TerraceCounts mergeTerraceRamps(const AnalysedCloud& cloud, const TerraceConfig&
       }
     }
   }
-  // 6. The pieces take their points from the planes and the clutter they were in; a plane
-  //    left smaller than a plane may be goes to the clutter.
+}
+
+/// Stage step 6. The pieces take their points from the planes and the clutter they were in (a
+/// plane left smaller than a plane may be goes to the clutter) and join the traversable planes.
+void moveIntoPieces(const AnalysedCloud& cloud, const ClassifyConfig& classify, double q, std::vector<Piece>* pieces,
+                    ClassifiedPlanes* planes) {
   std::vector<char> taken(cloud.points.size(), 0);
-  for (const PlaneCandidate& p : pieces) {
-    for (int i : p.indices) taken[static_cast<std::size_t>(i)] = 1;
+  for (const Piece& piece : *pieces) {
+    for (int i : piece.plane.indices) taken[static_cast<std::size_t>(i)] = 1;
   }
   std::vector<PlaneCandidate> kept;
   for (PlaneCandidate& p : planes->traversable) {
@@ -351,18 +372,49 @@ TerraceCounts mergeTerraceRamps(const AnalysedCloud& cloud, const TerraceConfig&
     if (!taken[static_cast<std::size_t>(i)]) clutter.push_back(i);
   }
   std::sort(clutter.begin(), clutter.end());
-  for (std::size_t k = 0; k < pieces.size(); ++k) {
-    PlaneCandidate& p = pieces[k];
+  std::vector<PlaneCandidate> ramps;
+  for (Piece& piece : *pieces) {
+    PlaneCandidate& p = piece.plane;
     std::sort(p.indices.begin(), p.indices.end());
-    p.fixed_normal = fits[k].normal();
+    p.fixed_normal = piece.fit.normal();
     detail::fitPlane(cloud, &p);
     p.kind = p.inclination_rad < classify.floor_max_deg * kDeg ? PlaneKind::kFloor : PlaneKind::kRamp;
+    ramps.push_back(std::move(p));
   }
   // The sawtooth's corners the normal filter left in the clutter lie on the pieces too.
-  detail::absorbPoints(cloud, 0.5 * q + 0.02, 0.5 * q + 0.02, 3, 3, &pieces, &clutter);
+  detail::absorbPoints(cloud, 0.5 * q + 0.02, 0.5 * q + 0.02, 3, 3, &ramps, &clutter);
   planes->clutter.swap(clutter);
+  for (PlaneCandidate& p : ramps) planes->traversable.push_back(std::move(p));
+}
+
+}  // namespace
+
+TerraceCounts mergeTerraceRamps(const AnalysedCloud& cloud, const TerraceConfig& config, const ClassifyConfig& classify,
+                                ClassifiedPlanes* planes) {
+  TerraceCounts counts;
+  double z0 = 0.0;
+  const double q = heightQuantum(cloud, config, &z0);
+  if (q <= 0.0) return counts;
+  counts.quantum_m = q;
+  const double g = std::max(detail::medianSpacing(cloud), 1e-3);  // the lattice's horizontal step
+  TerraceGrid grid;
+  std::vector<Terrace> terraces = buildTerraces(cloud, *planes, config, q, z0, g, &grid);
+  counts.terraces = static_cast<int>(terraces.size());
+  const std::map<std::pair<int, int>, int> contact = stepLengths(grid);
+  const int min_contact = std::max(2, static_cast<int>(std::ceil(config.min_step_length_m / g)));
+  std::vector<double> depth(terraces.size(), 0.0);
+  for (std::size_t t = 0; t < terraces.size(); ++t) {
+    if (terraces[t].indices.size() >= 3) depth[t] = detail::minorHorizontalExtent(cloud, terraces[t].indices);
+  }
+  std::vector<Piece> pieces;
+  for (const std::vector<int>& chain : chainTerraces(terraces, depth, contact, min_contact, config, g)) {
+    ++counts.chains;
+    cutIntoPieces(cloud, chain, depth, config, classify, q, g, &terraces, &pieces);
+  }
+  if (pieces.empty()) return counts;
+  takeEndStrips(cloud, contact, min_contact, q, &terraces, &pieces);
+  moveIntoPieces(cloud, classify, q, &pieces, planes);
   counts.pieces = static_cast<int>(pieces.size());
-  for (PlaneCandidate& p : pieces) planes->traversable.push_back(std::move(p));
   return counts;
 }
 
