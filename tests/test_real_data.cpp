@@ -119,8 +119,10 @@ TEST(RealData, MultilayerScene20PlatformReachableFromTheGround) {
 // A 0.2 m voxel map of two helical ramp towers: the ramps are terraces one voxel high, cut into
 // chains of inclined pieces joined along their seams. Plainly there (the data README: "several
 // levels up to about 21 m, a flat yard between"): the top level (a floor of 100 m^2 or more
-// above 19 m) is reachable from the yard (the largest floor) through the graph. Only the east
-// tower's is (docs/compiler-results.md): the west tower's ground floor is not joined to the yard.
+// above 19 m) is reachable from the yard (the largest floor) through the graph, up the east
+// tower. What this does not show (docs/compiler-results.md): the west tower is not joined to the
+// yard, and the outer lane meets the top level through a parapet gap the robot's clearance does
+// not fit, so the planner reaches the last ramp piece below the top, not the top floor.
 TEST(RealData, SpiralRampsTopLevelReachableFromTheYard) {
   REQUIRE_SHARED_DATA("spiral_ramps.pcd");
   const Map map = compile("spiral_ramps.pcd");
