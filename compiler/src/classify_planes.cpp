@@ -167,19 +167,11 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
     for (std::size_t k = 0; k < tp.size(); ++k) groups[sets.find(static_cast<int>(k))].push_back(static_cast<int>(k));
     std::vector<PlaneCandidate> merged;
     for (const auto& [root, members] : groups) {
-      // A plane alone is refitted as it is, so a ramp piece keeps its normal fitted through
-      // its terraces' centres (a fit of the staircase itself is shallow). A stair is refitted
-      // by PCA, as before.
-      if (members.size() == 1 && tp[static_cast<std::size_t>(root)].kind != PlaneKind::kStair) {
-        PlaneCandidate p = std::move(tp[static_cast<std::size_t>(root)]);
-        std::sort(p.indices.begin(), p.indices.end());
-        detail::fitPlane(cloud, &p);
-        p.kind = kindOf(p.inclination_rad, classify);
-        merged.push_back(std::move(p));
-        continue;
-      }
       PlaneCandidate p;
       p.kind = tp[static_cast<std::size_t>(root)].kind;
+      // A ramp piece left alone keeps its normal fitted through its terraces' centres (a fit of
+      // the staircase itself is shallow); a stair is refitted by PCA.
+      if (members.size() == 1 && p.kind != PlaneKind::kStair) p.fixed_normal = tp[static_cast<std::size_t>(root)].fixed_normal;
       for (int m : members) {
         const auto& idx = tp[static_cast<std::size_t>(m)].indices;
         p.indices.insert(p.indices.end(), idx.begin(), idx.end());

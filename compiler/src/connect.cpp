@@ -5,8 +5,6 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <unordered_map>
 
 #include "planemap/compiler/stages.hpp"
@@ -61,20 +59,48 @@ double planeHeightAt(const PlaneGeometry& P, const Vec2& xy) {
   return o.z() - (n.x() * (xy.x() - o.x()) + n.y() * (xy.y() - o.y())) / n.z();
 }
 
-/// A plane's points in world coordinates and their bounding box.
+/// A plane's points in world coordinates, their bounding box, and a hash of them on cells of
+/// the seam distance (built once per plane, used by every pair it takes part in).
 struct WorldPoints {
   std::vector<Vec3> points;
   Eigen::AlignedBox3d box;
+  std::unordered_map<std::int64_t, std::vector<int>> cells;
 };
 
-WorldPoints worldPoints(const PlaneGeometry& P) {
+Eigen::Vector3i seamCell(const Vec3& p, double cell_m) {
+  return Eigen::Vector3i(static_cast<int>(std::floor(p.x() / cell_m)), static_cast<int>(std::floor(p.y() / cell_m)),
+                         static_cast<int>(std::floor(p.z() / cell_m)));
+}
+
+WorldPoints worldPoints(const PlaneGeometry& P, double cell_m) {
   WorldPoints w;
   w.points.reserve(P.points2d.size());
   for (const Vec2& p : P.points2d) {
     w.points.push_back(P.world_from_plane * Vec3(p.x(), p.y(), 0.0));
     w.box.extend(w.points.back());
+    const Eigen::Vector3i c = seamCell(w.points.back(), cell_m);
+    w.cells[detail::cellKey(c.x(), c.y(), c.z())].push_back(static_cast<int>(w.points.size()) - 1);
   }
   return w;
+}
+
+/// The xy of the points of `from` within `dist` (3D) of a point of `to`, appended to `out`.
+void pointsNear(const WorldPoints& from, const WorldPoints& to, double dist, std::vector<Vec2>* out) {
+  for (const Vec3& p : from.points) {
+    const Eigen::Vector3i c = seamCell(p, dist);
+    bool hit = false;
+    for (int d = 0; d < 27 && !hit; ++d) {
+      const auto it = to.cells.find(detail::cellKey(c.x() + d % 3 - 1, c.y() + (d / 3) % 3 - 1, c.z() + d / 9 - 1));
+      if (it == to.cells.end()) continue;
+      for (int j : it->second) {
+        if ((to.points[static_cast<std::size_t>(j)] - p).norm() <= dist) {
+          hit = true;
+          break;
+        }
+      }
+    }
+    if (hit) out->push_back(p.head<2>());
+  }
 }
 
 /// Two planes that meet without a crease (neighbouring pieces of a curved ramp, a shallow ramp
@@ -84,46 +110,18 @@ WorldPoints worldPoints(const PlaneGeometry& P) {
 bool seamConnection(const PlaneGeometry& A, const PlaneGeometry& B, const WorldPoints& world_a,
                     const WorldPoints& world_b, const ConnectConfig& config, Vec3* e0, Vec3* e1) {
   const double c = config.max_point_distance_m;
-  const std::vector<Vec3>& wa = world_a.points;
-  const std::vector<Vec3>& wb = world_b.points;
-  if (wa.empty() || wb.empty()) return false;
+  if (world_a.points.empty() || world_b.points.empty()) return false;
   Eigen::AlignedBox3d ba = world_a.box;
   ba.min().array() -= c;
   ba.max().array() += c;
   if (!ba.intersects(world_b.box)) return false;
-  auto key = [c](const Vec3& p) {
-    return detail::cellKey(static_cast<int>(std::floor(p.x() / c)), static_cast<int>(std::floor(p.y() / c)),
-                     static_cast<int>(std::floor(p.z() / c)));
-  };
-  auto near = [&](const std::vector<Vec3>& from, const std::vector<Vec3>& to, std::vector<Vec2>* out) {
-    std::unordered_map<std::int64_t, std::vector<int>> cells;
-    for (std::size_t i = 0; i < to.size(); ++i) cells[key(to[i])].push_back(static_cast<int>(i));
-    for (const Vec3& p : from) {
-      const int x = static_cast<int>(std::floor(p.x() / c)), y = static_cast<int>(std::floor(p.y() / c)),
-                z = static_cast<int>(std::floor(p.z() / c));
-      bool hit = false;
-      for (int d = 0; d < 27 && !hit; ++d) {
-        const auto it = cells.find(detail::cellKey(x + d % 3 - 1, y + (d / 3) % 3 - 1, z + d / 9 - 1));
-        if (it == cells.end()) continue;
-        for (int j : it->second) {
-          if ((to[static_cast<std::size_t>(j)] - p).norm() <= c) {
-            hit = true;
-            break;
-          }
-        }
-      }
-      if (hit) out->push_back(p.head<2>());
-    }
-  };
   std::vector<Vec2> seam;
-  near(wa, wb, &seam);
+  pointsNear(world_a, world_b, c, &seam);
   const std::size_t from_a = seam.size();
-  near(wb, wa, &seam);
+  pointsNear(world_b, world_a, c, &seam);
   if (from_a < 3 || seam.size() - from_a < 3) return false;
   Vec2 mean = Vec2::Zero();
-  for (const Vec2& p : seam) {
-    mean += p;
-  }
+  for (const Vec2& p : seam) mean += p;
   mean /= static_cast<double>(seam.size());
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
   for (const Vec2& p : seam) cov += (p - mean) * (p - mean).transpose();
@@ -166,16 +164,12 @@ bool creaseConnection(const PlaneGeometry& A, const PlaneGeometry& B, const Conn
   const Vec2 aa = (ia * x0).head<2>(), ua = (ia.linear() * u).head<2>();
   const Vec2 ab = (ib * x0).head<2>(), ub = (ib.linear() * u).head<2>();
   double a0, a1, b0, b1;
-  const bool dbg = getenv("CDBG") && ((std::abs(A.world_from_plane.translation().z() - 0.2) < 0.05 && std::abs(B.world_from_plane.translation().z() - 0.8) < 0.2) || (std::abs(B.world_from_plane.translation().z() - 0.2) < 0.05 && std::abs(A.world_from_plane.translation().z() - 0.8) < 0.2));
-  if (dbg) fprintf(stderr, "crease pair %.2f %.2f\n", A.world_from_plane.translation().z(), B.world_from_plane.translation().z());
-  if (!clipLine(A.polygon, aa, ua, &a0, &a1) || !clipLine(B.polygon, ab, ub, &b0, &b1)) { if (dbg) fprintf(stderr, " clip\n"); return false; }
+  if (!clipLine(A.polygon, aa, ua, &a0, &a1) || !clipLine(B.polygon, ab, ub, &b0, &b1)) return false;
   double t0 = std::max(a0, b0), t1 = std::min(a1, b1);
   if (t1 - t0 < config.min_length_m) return false;
   double s0, s1, r0, r1;
-  if (dbg) fprintf(stderr, " clip range %.2f %.2f\n", t0, t1);
-  if (!supportedRange(A.points2d, aa, ua, config.max_point_distance_m, t0, t1, &s0, &s1)) { if (dbg) fprintf(stderr, " suppA\n"); return false; }
-  if (!supportedRange(B.points2d, ab, ub, config.max_point_distance_m, t0, t1, &r0, &r1)) { if (dbg) fprintf(stderr, " suppB\n"); return false; }
-  if (dbg) fprintf(stderr, " supp %.2f %.2f / %.2f %.2f\n", s0, s1, r0, r1);
+  if (!supportedRange(A.points2d, aa, ua, config.max_point_distance_m, t0, t1, &s0, &s1)) return false;
+  if (!supportedRange(B.points2d, ab, ub, config.max_point_distance_m, t0, t1, &r0, &r1)) return false;
   t0 = std::max({t0, s0, r0});
   t1 = std::min({t1, s1, r1});
   if (t1 - t0 < config.min_length_m) return false;
@@ -190,7 +184,7 @@ std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, 
   std::vector<Connection> out;
   std::vector<WorldPoints> world;
   world.reserve(planes.size());
-  for (const PlaneGeometry& p : planes) world.push_back(worldPoints(p));
+  for (const PlaneGeometry& p : planes) world.push_back(worldPoints(p, config.max_point_distance_m));
   for (std::size_t i = 0; i < planes.size(); ++i) {
     for (std::size_t j = i + 1; j < planes.size(); ++j) {
       const PlaneGeometry& A = planes[i];
