@@ -94,13 +94,16 @@ double medianSpacing(const AnalysedCloud& cloud) {
   return d[d.size() / 2];
 }
 
-std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<int>& points, const StairConfig& config,
-                                double spacing_m, double max_depth_m) {
+namespace {
+
+/// levelPatches with the height tolerance `tol`; a patch deeper than a tread is split again
+/// with half the tolerance while `splits` remain.
+void levelPatchesWithin(const AnalysedCloud& cloud, const std::vector<int>& points, const StairConfig& config,
+                        double spacing_m, double max_depth_m, double tol, int splits, std::vector<Tread>* patches) {
   // Columns no narrower than the points' spacing, so that neighbouring points of a sparse
   // cloud (a 0.15 m voxel map) fall in neighbouring columns.
   const double cell = std::max(0.1, 1.25 * spacing_m);
   const double min_nz = std::cos(config.tread_normal_deg * kDeg);
-  const double tol = config.tread_height_tol_m;
   std::map<std::int64_t, std::vector<int>> columns;  // ordered: the same cloud gives the same patches
   for (int i : points) {
     const std::size_t u = static_cast<std::size_t>(i);
@@ -138,7 +141,6 @@ std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<in
   });
   std::map<int, std::vector<int>> groups;  // root -> level slots
   for (std::size_t k = 0; k < levels.size(); ++k) groups[sets.find(static_cast<int>(k))].push_back(static_cast<int>(k));
-  std::vector<Tread> patches;
   for (const auto& [root, slots] : groups) {
     PlaneCandidate p;
     for (int s : slots) {
@@ -148,10 +150,42 @@ std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<in
     if (p.indices.size() < 10) continue;
     std::sort(p.indices.begin(), p.indices.end());
     detail::fitPlane(cloud, &p);
-    if (p.inclination_rad > 10.0 * kDeg) continue;
-    if (minorHorizontalExtent(cloud, p.indices) > max_depth_m) continue;
-    patches.push_back(Tread{std::move(p.indices), p.centroid.z(), -1});
+    const double depth = minorHorizontalExtent(cloud, p.indices);
+    const bool too_deep = depth > max_depth_m;
+    // Noise can join a tread and a fringe of a level a small step from it (the top tread of
+    // a flight and the underside of the floor it leads onto, 5 cm lower) through a few
+    // columns. A patch a little too deep for a tread is split again with half the tolerance;
+    // where that leaves one level, shallow part with most (80 %) of its points and parts off
+    // the rest (10 or more points, their mean height at least half that tolerance away), the
+    // part stands. (Two levels of similar size a small step apart stay one patch, too deep to
+    // be a tread.)
+    if (too_deep && depth <= 2.0 * max_depth_m && splits > 0) {
+      std::vector<Tread> parts;
+      levelPatchesWithin(cloud, p.indices, config, spacing_m, max_depth_m, 0.5 * tol, splits - 1, &parts);
+      std::size_t main = parts.size();
+      for (std::size_t k = 0; k < parts.size(); ++k) {
+        if (main == parts.size() || parts[k].indices.size() > parts[main].indices.size()) main = k;
+      }
+      if (main == parts.size() || 5 * parts[main].indices.size() < 4 * p.indices.size()) continue;
+      double rest_z = 0.0;
+      const std::size_t rest = p.indices.size() - parts[main].indices.size();
+      for (int i : p.indices) rest_z += cloud.points[static_cast<std::size_t>(i)].z();
+      for (int i : parts[main].indices) rest_z -= cloud.points[static_cast<std::size_t>(i)].z();
+      if (rest < 10 || std::abs(rest_z / static_cast<double>(rest) - parts[main].z) < 0.5 * tol) continue;
+      patches->push_back(std::move(parts[main]));
+      continue;
+    }
+    if (p.inclination_rad > 10.0 * kDeg || too_deep) continue;
+    patches->push_back(Tread{std::move(p.indices), p.centroid.z(), -1});
   }
+}
+
+}  // namespace
+
+std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<int>& points, const StairConfig& config,
+                                double spacing_m, double max_depth_m) {
+  std::vector<Tread> patches;
+  levelPatchesWithin(cloud, points, config, spacing_m, max_depth_m, config.tread_height_tol_m, 1, &patches);
   std::sort(patches.begin(), patches.end(), [](const Tread& a, const Tread& b) { return a.indices[0] < b.indices[0]; });
   return patches;
 }

@@ -25,7 +25,10 @@ double medianSpacing(const AnalysedCloud& cloud);
 /// Level patches among the points: those whose normals lie within tread_normal_deg of
 /// vertical, split per column (0.1 m, wider on sparse clouds) into height levels and joined
 /// across neighbouring columns whose levels lie within tread_height_tol_m. Patches that are
-/// level and no deeper than `max_depth_m` are returned, ordered by their first point.
+/// level and no deeper than `max_depth_m` are returned, ordered by their first point. A patch
+/// up to twice that deep is split once more with half the tolerance, and its main part
+/// returned if the rest was a fringe of another level (noise joins a tread to a level a small
+/// step from it).
 std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<int>& points, const StairConfig& config,
                                 double spacing_m, double max_depth_m);
 
