@@ -89,6 +89,17 @@ TEST(CompilerScene, SpiralStairsSeed2EveryFlightFound) {
   }
 }
 
+// Building sampled with seed 5: the middle strip that region growing keeps of one tread of
+// flight0b (0.13 m deep) fits a 10.2 deg tilt out of 1 cm noise and was not taken as a tread,
+// which cut the flight's chain below its top two treads (flight0b 20 % short, not joined to
+// floor1). Every criterion holds.
+TEST(CompilerScene, BuildingSeed5MatchesGroundTruth) {
+  const Compiled c = compileScene("building", 400, 5);
+  const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map);
+  std::printf("%s", cmp.report.c_str());
+  for (const std::string& f : cmp.failures) ADD_FAILURE() << f;
+}
+
 // The same input gives the same map, dataset by dataset and byte for byte.
 TEST(CompilerDeterminism, SameCloudSameBytes) {
   const Compiled a = compileScene("platform", 250);

@@ -81,6 +81,17 @@ double minorHorizontalExtent(const AnalysedCloud& cloud, const std::vector<int>&
   return hi - lo;
 }
 
+double heightStdDev(const AnalysedCloud& cloud, const std::vector<int>& idx) {
+  if (idx.empty()) return 0.0;
+  double sum = 0.0, sum2 = 0.0;
+  for (int i : idx) {
+    const double z = cloud.points[static_cast<std::size_t>(i)].z();
+    sum += z, sum2 += z * z;
+  }
+  const double n = static_cast<double>(idx.size()), mean = sum / n;
+  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+}
+
 double medianSpacing(const AnalysedCloud& cloud) {
   const int k = cloud.neighbours_per_point;
   if (k < 2 || cloud.points.empty()) return 0.0;

@@ -19,6 +19,9 @@ struct Tread {
 /// Extent of the points' xy projection along their minor horizontal axis [m].
 double minorHorizontalExtent(const AnalysedCloud& cloud, const std::vector<int>& idx);
 
+/// Standard deviation of the points' heights [m].
+double heightStdDev(const AnalysedCloud& cloud, const std::vector<int>& idx);
+
 /// Median distance from a point to its nearest neighbour (over every 16th point) [m].
 double medianSpacing(const AnalysedCloud& cloud);
 

@@ -298,14 +298,19 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
 int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, ClassifiedPlanes* planes) {
   std::vector<bool> remove_traversable(planes->traversable.size(), false);
   std::vector<bool> remove_vertical(planes->vertical.size(), false);
-  // Tread segments: level and no deeper than a tread (judged before they absorb clutter).
+  // Tread segments: level and no deeper than a tread (judged before they absorb clutter). A
+  // strip a quarter of a tread deep or less whose fit tilts by more than 10° still counts as
+  // level if its heights spread within half the tread height tolerance: the tilt of so narrow
+  // a strip is noise.
   const double spacing = detail::medianSpacing(cloud);
   const double max_depth = std::max(config.max_tread_depth_m, 5.0 * spacing);
   std::vector<int> tread_segments;
   for (std::size_t k = 0; k < planes->traversable.size(); ++k) {
     const PlaneCandidate& p = planes->traversable[k];
-    if (p.inclination_rad > 10.0 * kDeg) continue;
-    if (minorHorizontalExtent(cloud, p.indices) > max_depth) continue;
+    const double depth = minorHorizontalExtent(cloud, p.indices);
+    if (depth > max_depth) continue;
+    const bool narrow = depth <= 0.25 * max_depth;
+    if (p.inclination_rad > 10.0 * kDeg && !(narrow && detail::heightStdDev(cloud, p.indices) <= 0.5 * config.tread_height_tol_m)) continue;
     tread_segments.push_back(static_cast<int>(k));
   }
   // Clutter lying on the planes found so far is theirs.
