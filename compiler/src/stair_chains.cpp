@@ -58,6 +58,56 @@ Vec3 normalThroughTreadCentres(const AnalysedCloud& cloud, const PlaneCandidate&
   return (up - slope * run).normalized();
 }
 
+/// A chain's treads without the small patches beside it: a patch with under a quarter of the
+/// median tread's points whose centre lies outside the span of the other treads across the
+/// flight (noise on the floor at the flight's foot or top, a riser's height from a tread, one
+/// of which widened a flight by a metre). Across is horizontal and square to the line through
+/// the treads' centres.
+std::vector<int> besideTheFlightDropped(const AnalysedCloud& cloud, const std::vector<Tread>& treads,
+                                        const std::vector<int>& members) {
+  if (members.size() < 3) return members;
+  std::vector<std::size_t> sizes;
+  for (int t : members) sizes.push_back(treads[static_cast<std::size_t>(t)].indices.size());
+  std::vector<std::size_t> sorted = sizes;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+  const std::size_t median = sorted[sorted.size() / 2];
+  auto proper = [&](std::size_t k) { return 4 * sizes[k] >= median; };
+  std::vector<Eigen::Vector2d> centres;
+  for (int t : members) {
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (int i : treads[static_cast<std::size_t>(t)].indices) c += cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>();
+    centres.push_back(c / static_cast<double>(treads[static_cast<std::size_t>(t)].indices.size()));
+  }
+  // The line through the centres of the treads proper, and their span square to it.
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  int n = 0;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    if (proper(k)) mean += centres[k], ++n;
+  }
+  if (n < 2) return members;
+  mean /= n;
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    if (proper(k)) cov += (centres[k] - mean) * (centres[k] - mean).transpose();
+  }
+  const Eigen::Vector2d across = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(0);
+  double span_lo = 1e300, span_hi = -1e300;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    if (!proper(k)) continue;
+    for (int i : treads[static_cast<std::size_t>(members[k])].indices) {
+      const double a = across.dot(cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>());
+      span_lo = std::min(span_lo, a);
+      span_hi = std::max(span_hi, a);
+    }
+  }
+  std::vector<int> kept;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    const double a = across.dot(centres[k]);
+    if (proper(k) || (a >= span_lo && a <= span_hi)) kept.push_back(members[k]);
+  }
+  return kept;
+}
+
 }  // namespace
 
 /// Extent of the points' xy projection along their minor horizontal axis [m].
@@ -229,7 +279,7 @@ std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const 
     return heights;
   };
   for (const auto& [root, members] : chains) {
-    std::vector<int> slots = members;
+    std::vector<int> slots = besideTheFlightDropped(cloud, treads, members);
     PlaneCandidate stair;
     // A tread whose centre lies off the plane of the others (a patch of a landing or of a box
     // beside the flight) leaves the chain, the worst first.
