@@ -102,17 +102,14 @@ TEST(CompilerScene, BuildingSeed5MatchesGroundTruth) {
 
 // Planes sampled with seed 6 (2 cm noise): a few points of the floor at each flight's foot and
 // top formed patches a riser's height from its end treads, beside the flight; chained as
-// treads they widened both flights by a metre (Safe area 17 and 25 % over). Every criterion on
-// the two flights holds; the rest is printed (a 1.4 m^2 piece of the ground fitted at 4 deg is
-// left as an extra ramp).
-TEST(CompilerScene, PlanesSeed6FlightsKeepTheirWidth) {
+// treads they widened both flights by a metre (Safe area 17 and 25 % over). And a 1.4 m^2
+// piece of the ground fitted at 4 deg was left as an extra ramp beside the ground (its tilted
+// plane misses the ground's centroid). Every criterion holds.
+TEST(CompilerScene, PlanesSeed6MatchesGroundTruth) {
   const Compiled c = compileScene("planes", 400, 6);
   const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map);
   std::printf("%s", cmp.report.c_str());
-  for (const std::string& f : cmp.failures) {
-    if (f.find("stair_") != std::string::npos) ADD_FAILURE() << f;
-    else std::printf("known at this seed, not asserted: %s\n", f.c_str());
-  }
+  for (const std::string& f : cmp.failures) ADD_FAILURE() << f;
 }
 
 // The same input gives the same map, dataset by dataset and byte for byte.

@@ -150,15 +150,20 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
       // Two ramp pieces fitted through their own terraces were cut apart on purpose.
       if (pa.kind != PlaneKind::kStair && !pa.fixed_normal.isZero() && !pb.fixed_normal.isZero()) continue;
       if (std::acos(std::min(1.0, std::abs(pa.normal.dot(pb.normal)))) > config.coplanar_angle_deg * kDeg) continue;
-      // Each one's centroid on the other's plane; for two floors, also enough: the smaller one's
-      // points on the larger one's plane (a floor piece tilted by a degree or two lies far off
-      // a large floor's plane at the large one's centroid, metres away).
+      // Each one's centroid on the other's plane; for a floor and a smaller piece inclined up
+      // to twice floor_max_deg, also enough: the piece's points on the floor's plane (a floor
+      // piece tilted by a few degrees by noise, even into a "ramp", lies far off a large
+      // floor's plane at the large one's centroid, metres away). Steeper pieces are left out:
+      // one merge of this kind may chain a ramp into a floor through the others.
       const bool centroids = std::abs(pa.normal.dot(pb.centroid) - pa.offset()) <= config.coplanar_offset_m &&
                              std::abs(pb.normal.dot(pa.centroid) - pb.offset()) <= config.coplanar_offset_m;
       if (!centroids) {
-        if (pa.kind != PlaneKind::kFloor || pb.kind != PlaneKind::kFloor) continue;
         const PlaneCandidate& big = pa.indices.size() >= pb.indices.size() ? pa : pb;
         const PlaneCandidate& small = &big == &pa ? pb : pa;
+        if (big.kind != PlaneKind::kFloor || small.kind == PlaneKind::kStair || !small.fixed_normal.isZero() ||
+            small.inclination_rad > 2.0 * classify.floor_max_deg * kDeg) {
+          continue;
+        }
         if (detail::fractionOnPlane(cloud, big, small.indices, config.coplanar_offset_m) < 0.9) continue;
       }
       sets.unite(a, b);
