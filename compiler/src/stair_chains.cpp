@@ -59,10 +59,10 @@ Vec3 normalThroughTreadCentres(const AnalysedCloud& cloud, const PlaneCandidate&
 }
 
 /// A chain's treads without the small patches beside it: a patch with under a quarter of the
-/// median tread's points whose centre lies outside the span of the other treads across the
-/// flight (noise on the floor at the flight's foot or top, a riser's height from a tread, one
-/// of which widened a flight by a metre). Across is horizontal and square to the line through
-/// the treads' centres.
+/// median tread's points whose centre lies outside the span, across the flight, of the treads
+/// proper (those with more); such patches are noise on the floor at the flight's foot or top,
+/// a riser's height from its end treads (two of them widened a flight by a metre). Across is
+/// horizontal and square to the line through the centres of the treads proper.
 std::vector<int> besideTheFlightDropped(const AnalysedCloud& cloud, const std::vector<Tread>& treads,
                                         const std::vector<int>& members) {
   if (members.size() < 3) return members;
@@ -157,8 +157,8 @@ double medianSpacing(const AnalysedCloud& cloud) {
 
 namespace {
 
-/// levelPatches with the height tolerance `tol`; a patch deeper than a tread is split again
-/// with half the tolerance while `splits` remain.
+/// levelPatches with the height tolerance `tol`; a patch up to twice a tread's depth is split
+/// again with half the tolerance while `splits` remain.
 void levelPatchesWithin(const AnalysedCloud& cloud, const std::vector<int>& points, const StairConfig& config,
                         double spacing_m, double max_depth_m, double tol, int splits, std::vector<Tread>* patches) {
   // Columns no narrower than the points' spacing, so that neighbouring points of a sparse

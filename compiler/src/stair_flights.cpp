@@ -309,8 +309,9 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
     const PlaneCandidate& p = planes->traversable[k];
     const double depth = minorHorizontalExtent(cloud, p.indices);
     if (depth > max_depth) continue;
-    const bool narrow = depth <= 0.25 * max_depth;
-    if (p.inclination_rad > 10.0 * kDeg && !(narrow && detail::heightStdDev(cloud, p.indices) <= 0.5 * config.tread_height_tol_m)) continue;
+    const bool narrow_and_flat =
+        depth <= 0.25 * max_depth && detail::heightStdDev(cloud, p.indices) <= 0.5 * config.tread_height_tol_m;
+    if (p.inclination_rad > 10.0 * kDeg && !narrow_and_flat) continue;
     tread_segments.push_back(static_cast<int>(k));
   }
   // Clutter lying on the planes found so far is theirs.
