@@ -412,9 +412,13 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
     const int n = static_cast<int>(s.local.size());
     H.setZero(n, n);
     // Forward differences (n + 1 gradient evaluations) by default; central ones (2n) on request.
+    // Only the 13 dynamics variables need them: the segment's start and end positions (free
+    // knots, crossing points) enter every row linearly with a constant gradient (the shooting
+    // rows as ± A, the ESDF rows through the frozen field gradient), so their rows and columns
+    // of the block are zero.
     const bool central = config_.central_differences;
     if (!central) segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, &nodes, minus);
-    for (int j = 0; j < n; ++j) {
+    for (int j = 0; j < 13; ++j) {
       const std::size_t gj = static_cast<std::size_t>(s.local[static_cast<std::size_t>(j)]);
       const double h = (central ? 1e-5 : 1e-6) * std::max(1.0, std::abs(x[gj]));
       xs[gj] = x[gj] + h;
