@@ -10,7 +10,6 @@
 #include "planemap/common/geometry.hpp"
 #include "planemap/compiler/stages.hpp"
 #include "plane_fit.hpp"
-#include "stair_chains.hpp"
 
 namespace planemap::compiler {
 namespace {

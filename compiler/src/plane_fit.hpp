@@ -29,6 +29,15 @@ void cellCoords(std::int64_t key, int* x, int* y, int* z);
 /// Height (world z) spanned by the points [m].
 double heightSpan(const AnalysedCloud& cloud, const std::vector<int>& idx);
 
+/// Extent of the points' xy projection along their minor horizontal axis [m].
+double minorHorizontalExtent(const AnalysedCloud& cloud, const std::vector<int>& idx);
+
+/// Standard deviation of the points' heights [m].
+double heightStdDev(const AnalysedCloud& cloud, const std::vector<int>& idx);
+
+/// Median distance from a point to its nearest neighbour (over every 16th point) [m].
+double medianSpacing(const AnalysedCloud& cloud);
+
 /// Pairs of labels whose points come within about `cell_m` of each other.
 /// labels[i] is the label of point i or -1.
 std::vector<std::pair<int, int>> adjacentLabels(const AnalysedCloud& cloud, const std::vector<int>& labels,

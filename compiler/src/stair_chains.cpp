@@ -110,51 +110,6 @@ std::vector<int> besideTheFlightDropped(const AnalysedCloud& cloud, const std::v
 
 }  // namespace
 
-/// Extent of the points' xy projection along their minor horizontal axis [m].
-double minorHorizontalExtent(const AnalysedCloud& cloud, const std::vector<int>& idx) {
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (int i : idx) mean += cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>();
-  mean /= static_cast<double>(idx.size());
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (int i : idx) {
-    const Eigen::Vector2d d = cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>() - mean;
-    cov += d * d.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-  const Eigen::Vector2d minor = eig.eigenvectors().col(0);
-  double lo = 1e300, hi = -1e300;
-  for (int i : idx) {
-    const double s = minor.dot(cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>());
-    lo = std::min(lo, s);
-    hi = std::max(hi, s);
-  }
-  return hi - lo;
-}
-
-double heightStdDev(const AnalysedCloud& cloud, const std::vector<int>& idx) {
-  if (idx.empty()) return 0.0;
-  double sum = 0.0, sum2 = 0.0;
-  for (int i : idx) {
-    const double z = cloud.points[static_cast<std::size_t>(i)].z();
-    sum += z, sum2 += z * z;
-  }
-  const double n = static_cast<double>(idx.size()), mean = sum / n;
-  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
-}
-
-double medianSpacing(const AnalysedCloud& cloud) {
-  const int k = cloud.neighbours_per_point;
-  if (k < 2 || cloud.points.empty()) return 0.0;
-  std::vector<double> d;
-  for (std::size_t i = 0; i < cloud.points.size(); i += 16) {
-    const int j = cloud.neighbours[i * static_cast<std::size_t>(k) + 1];
-    if (j >= 0) d.push_back((cloud.points[static_cast<std::size_t>(j)] - cloud.points[i]).norm());
-  }
-  if (d.empty()) return 0.0;
-  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
-  return d[d.size() / 2];
-}
-
 namespace {
 
 /// levelPatches with the height tolerance `tol`; a patch up to twice a tread's depth is split

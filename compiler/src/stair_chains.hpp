@@ -16,15 +16,6 @@ struct Tread {
   int segment = -1;
 };
 
-/// Extent of the points' xy projection along their minor horizontal axis [m].
-double minorHorizontalExtent(const AnalysedCloud& cloud, const std::vector<int>& idx);
-
-/// Standard deviation of the points' heights [m].
-double heightStdDev(const AnalysedCloud& cloud, const std::vector<int>& idx);
-
-/// Median distance from a point to its nearest neighbour (over every 16th point) [m].
-double medianSpacing(const AnalysedCloud& cloud);
-
 /// Level patches among the points: those whose normals lie within tread_normal_deg of
 /// vertical, split per column (0.1 m, wider on sparse clouds) into height levels and joined
 /// across neighbouring columns whose levels lie within tread_height_tol_m. Patches that are

@@ -11,7 +11,6 @@
 
 #include "planemap/compiler/stages.hpp"
 #include "plane_fit.hpp"
-#include "stair_chains.hpp"
 
 namespace planemap::compiler {
 namespace {
