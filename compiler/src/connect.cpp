@@ -182,9 +182,17 @@ bool creaseConnection(const PlaneGeometry& A, const PlaneGeometry& B, const Conn
 
 std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, const ConnectConfig& config) {
   std::vector<Connection> out;
-  std::vector<WorldPoints> world;
-  world.reserve(planes.size());
-  for (const PlaneGeometry& p : planes) world.push_back(worldPoints(p, config.max_point_distance_m));
+  // Seams join two planes that are not stairs, one of them inclined: only such planes get
+  // their world points and hash.
+  const double level = std::cos(config.seam_min_inclination_deg * M_PI / 180.0);
+  auto inclined = [&](const PlaneGeometry& p) { return p.world_from_plane.linear()(2, 2) < level; };
+  const bool any_inclined = std::any_of(planes.begin(), planes.end(), [&](const PlaneGeometry& p) {
+    return p.kind != PlaneKind::kStair && inclined(p);
+  });
+  std::vector<WorldPoints> world(planes.size());
+  for (std::size_t i = 0; i < planes.size() && any_inclined; ++i) {
+    if (planes[i].kind != PlaneKind::kStair) world[i] = worldPoints(planes[i], config.max_point_distance_m);
+  }
   for (std::size_t i = 0; i < planes.size(); ++i) {
     for (std::size_t j = i + 1; j < planes.size(); ++j) {
       const PlaneGeometry& A = planes[i];
@@ -197,9 +205,8 @@ std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, 
       // so may two whose crease is clipped to a stub less than half the seam's length (the
       // crease of two pieces of a curved ramp crosses the seam). Never a stair, which is
       // entered over its foot or top line.
-      const double level = std::cos(config.seam_min_inclination_deg * M_PI / 180.0);
-      const bool seam_allowed = A.kind != PlaneKind::kStair && B.kind != PlaneKind::kStair &&
-                                (A.world_from_plane.linear()(2, 2) < level || B.world_from_plane.linear()(2, 2) < level);
+      const bool seam_allowed =
+          A.kind != PlaneKind::kStair && B.kind != PlaneKind::kStair && (inclined(A) || inclined(B));
       if (seam_allowed && seamConnection(A, B, world[i], world[j], config, &s0, &s1) &&
           (!crease || (e1 - e0).norm() < 0.5 * (s1 - s0).norm())) {
         out.push_back(Connection{static_cast<int>(i), static_cast<int>(j), s0, s1});
