@@ -411,8 +411,8 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
     const Segment& s = segments_[static_cast<std::size_t>(k)];
     const int n = static_cast<int>(s.local.size());
     H.setZero(n, n);
-    // Forward differences (n + 1 gradient evaluations) by default; central ones (2n) on request.
-    // Only the 13 dynamics variables need them: the segment's start and end positions (free
+    // Forward differences (14 gradient evaluations) by default; central ones (26) on request.
+    // Only the 13 dynamics variables are perturbed: the segment's start and end positions (free
     // knots, crossing points) enter every row linearly with a constant gradient (the shooting
     // rows as ± A, the ESDF rows through the frozen field gradient), so their rows and columns
     // of the block are zero.
