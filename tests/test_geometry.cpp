@@ -69,5 +69,45 @@ TEST(Geometry, GridCellLookup) {
   EXPECT_FALSE(g.cellOf(Vec2(0.0, -0.51), &r, &c));
 }
 
+// The switch gate against brute force: sample the line finely, measure the distance between the
+// point's projections onto the two planes, and compare with the interval switchGate returns.
+TEST(Geometry, SwitchGateMatchesBruteForce) {
+  auto projectionGap = [](const Isometry3& a, const Isometry3& b, const Vec3& x) {
+    const Vec3 na = a.linear().col(2), nb = b.linear().col(2);
+    const Vec3 pa = x - na.dot(x - a.translation()) * na, pb = x - nb.dot(x - b.translation()) * nb;
+    return (pa - pb).norm();
+  };
+  // A crease (the line on both planes): the whole line.
+  const Isometry3 floor = makePlaneFrame(Vec3::UnitZ(), Vec3::UnitX(), Vec3::Zero());
+  const Isometry3 ramp = makePlaneFrame(Vec3(-0.2, 0.0, 1.0).normalized(), Vec3::UnitX(), Vec3::Zero());
+  double lo = -1, hi = -1;
+  EXPECT_TRUE(switchGate(floor, ramp, Vec3(0, -2, 0), Vec3(0, 3, 0), 0.005, &lo, &hi));
+  EXPECT_DOUBLE_EQ(lo, 0.0);
+  EXPECT_DOUBLE_EQ(hi, 1.0);
+  // A seam between two pieces whose ascents differ by 20 deg, the line across both at their
+  // mean height: they meet at one point of it and part towards its ends.
+  const Vec3 o(1.0, 2.0, 0.5);
+  const Isometry3 p1 = makePlaneFrame(Vec3(-0.25, 0.0, 1.0).normalized(), Vec3::UnitX(), o);
+  const Isometry3 p2 = makePlaneFrame(Vec3(-0.25 * std::cos(0.35), -0.25 * std::sin(0.35), 1.0).normalized(), Vec3::UnitX(), o);
+  const Vec3 e0 = o + Vec3(0.3, -2.5, 0.0), e1 = o + Vec3(-0.2, 2.0, 0.0);
+  for (double tol : {0.005, 0.05, 0.2}) {
+    ASSERT_TRUE(switchGate(p1, p2, e0, e1, tol, &lo, &hi)) << tol;
+    ASSERT_LT(lo, hi);
+    for (int k = 0; k <= 2000; ++k) {
+      const double eta = k / 2000.0;
+      const bool inside = eta >= lo && eta <= hi;
+      const double gap = projectionGap(p1, p2, e0 + eta * (e1 - e0));
+      if (std::abs(eta - lo) > 1e-3 && std::abs(eta - hi) > 1e-3) {
+        EXPECT_EQ(inside, gap <= tol) << tol << " eta " << eta << " gap " << gap;
+      }
+    }
+  }
+  // Too strict for any point of a line that misses the crossing: no gate, and the closest point.
+  const Vec3 f0 = o + Vec3(0.0, 1.0, 0.0), f1 = o + Vec3(0.0, 3.0, 0.0);
+  EXPECT_FALSE(switchGate(p1, p2, f0, f1, 0.005, &lo, &hi));
+  EXPECT_DOUBLE_EQ(lo, hi);
+  EXPECT_LE(projectionGap(p1, p2, f0 + lo * (f1 - f0)), projectionGap(p1, p2, f1) + 1e-12);
+}
+
 }  // namespace
 }  // namespace planemap

@@ -73,4 +73,29 @@ double inclinationRad(const Vec3& normal) {
   return std::acos(std::clamp(c, 0.0, 1.0));
 }
 
+bool switchGate(const Isometry3& a, const Isometry3& b, const Vec3& e0, const Vec3& e1, double max_gap_m, double* eta_lo,
+                double* eta_hi) {
+  // The offset between the two projections of X is linear in eta: j0 + eta j1.
+  auto offset = [&](const Vec3& x) {
+    const Vec3 na = a.linear().col(2), nb = b.linear().col(2);
+    return Vec3(nb.dot(x - b.translation()) * nb - na.dot(x - a.translation()) * na);
+  };
+  const Vec3 j0 = offset(e0), j1 = offset(e1) - j0;
+  const double A = j1.squaredNorm(), B = 2.0 * j0.dot(j1), C = j0.squaredNorm() - max_gap_m * max_gap_m;
+  if (A < 1e-18) {  // the same offset everywhere
+    *eta_lo = 0.0, *eta_hi = 1.0;
+    return C <= 0.0;
+  }
+  const double closest = std::clamp(-B / (2.0 * A), 0.0, 1.0);
+  const double disc = B * B - 4.0 * A * C;
+  if (disc >= 0.0) {
+    const double r = std::sqrt(disc);
+    *eta_lo = std::max(0.0, (-B - r) / (2.0 * A));
+    *eta_hi = std::min(1.0, (-B + r) / (2.0 * A));
+    if (*eta_lo <= *eta_hi) return true;
+  }
+  *eta_lo = *eta_hi = closest;
+  return false;
+}
+
 }  // namespace planemap

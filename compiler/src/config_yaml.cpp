@@ -99,6 +99,7 @@ std::vector<Binding> bindings() {
   PM_INT("grid.min_clutter_points", grid.min_clutter_points, 1, 1000, "a cell is Occupied by loose clutter only with at least this many clutter points in it (a lone noise point is not an obstacle)");
   PM_REAL("grid.bump_height_m", grid.bump_height_m, -1.0, 1.0, "loose clutter points lower than this above a plane are bumps the robot drives over, not obstacles [m]");
   PM_REAL("graph.vertex_step_m", graph.vertex_step_m, 0.005, 1.0, "step when searching a feasible vertex along a line [m]");
+  PM_REAL("graph.max_switch_gap_m", graph.max_switch_gap_m, 0.0, 0.1, "a vertex lies where the two planes are at most this apart: on a crease anywhere, on a seam between two pieces of a curved ramp (which part towards its ends) on the stretch where they meet; at most the planner's optimizer.max_switch_gap_m [m]");
 #undef PM_REAL
 #undef PM_INT
   return b;

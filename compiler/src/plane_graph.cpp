@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "planemap/common/geometry.hpp"
 #include "planemap/common/grid_search.hpp"
 #include "planemap/compiler/stages.hpp"
 
@@ -30,12 +31,20 @@ GraphStats buildPlaneGraph(Map* map, const GraphConfig& config, const RobotConfi
     const Connection& con = map->connections[ci];
     const Plane& a = map->planes[static_cast<std::size_t>(con.plane_a)];
     const Plane& b = map->planes[static_cast<std::size_t>(con.plane_b)];
-    const Vec3 mid = 0.5 * (con.endpoint0 + con.endpoint1);
+    // Only where the robot can switch planes (all of a crease; the stretch of a seam where the
+    // two planes meet).
+    double lo = 0.0, hi = 1.0;
+    if (!switchGate(a.world_from_plane, b.world_from_plane, con.endpoint0, con.endpoint1, config.max_switch_gap_m, &lo, &hi)) {
+      ++stats.connections_without_vertex;
+      continue;
+    }
     const Vec3 dir = con.endpoint1 - con.endpoint0;
-    const double half = 0.5 * dir.norm();
+    const Vec3 mid = con.endpoint0 + 0.5 * (lo + hi) * dir;
+    const double half = 0.5 * (hi - lo) * dir.norm();
     const Vec3 u = dir.normalized();
+    const double step = std::min(config.vertex_step_m, std::max(1e-3, 0.25 * half));
     bool found = false;
-    for (double s = 0.0; s <= half + 1e-9 && !found; s += config.vertex_step_m) {
+    for (double s = 0.0; s <= half + 1e-9 && !found; s += step) {
       for (double sign : {1.0, -1.0}) {
         const Vec3 x = mid + sign * s * u;
         if (esdfAt(a, x) >= clearance && esdfAt(b, x) >= clearance) {

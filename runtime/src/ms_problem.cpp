@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "planemap/common/geometry.hpp"
 #include "planemap/runtime/esdf_lookup.hpp"
 #include "planemap/runtime/speed_limit.hpp"
 #include "quintic_hermite.hpp"
@@ -182,9 +183,12 @@ void MsProblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
     xl[durationVar(k)] = config_.min_segment_duration_s;
     xu[durationVar(k)] = config_.max_segment_duration_s;
   }
+  // The crossing points stay where the two planes meet (a seam's planes part towards its ends).
   for (std::size_t sw = 0; sw + 1 < spec_.planes.size(); ++sw) {
-    xl[etaVar(static_cast<int>(sw))] = 0.0;
-    xu[etaVar(static_cast<int>(sw))] = 1.0;
+    const Connection& c = map_.connections.at(static_cast<std::size_t>(spec_.connections[sw]));
+    switchGate(map_.planes.at(static_cast<std::size_t>(spec_.planes[sw])).world_from_plane,
+               map_.planes.at(static_cast<std::size_t>(spec_.planes[sw + 1])).world_from_plane, c.endpoint0, c.endpoint1,
+               config_.max_switch_gap_m, &xl[etaVar(static_cast<int>(sw))], &xu[etaVar(static_cast<int>(sw))]);
   }
   const double in = 1.0 - config_.constraint_margin;
   for (std::size_t r = 0; r < rows_.size(); ++r) {

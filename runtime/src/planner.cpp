@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "ipopt_solve.hpp"
+#include "planemap/common/geometry.hpp"
 #include "planemap/runtime/ms_problem.hpp"
 #include "planemap/runtime/speed_limit.hpp"
 
@@ -154,6 +155,7 @@ Status validatePlannerConfig(const PlannerConfig& c) {
     return bad("optimizer jerk weights must be >= 0 and not both 0");
   if (!(o.time_weight > 0)) return bad("optimizer.time_weight must be > 0");
   if (!(o.clearance_margin_m >= 0)) return bad("optimizer.clearance_margin_m must be >= 0");
+  if (!(o.max_switch_gap_m >= 0)) return bad("optimizer.max_switch_gap_m must be >= 0");
   if (!(o.constraint_margin >= 0 && o.constraint_margin < 0.5)) return bad("optimizer.constraint_margin must be in [0, 0.5)");
   if (!(o.min_segment_duration_s > 0 && o.max_segment_duration_s > o.min_segment_duration_s))
     return bad("optimizer segment durations must satisfy 0 < min < max");
@@ -228,12 +230,16 @@ PlanResult Planner::plan(const Query& q) const {
   MsProblemSpec spec;
   spec.planes = sr.planes;
   std::vector<double> eta0;
-  for (int v : sr.vertices) {
-    const GraphVertex& gv = map_.vertices[static_cast<std::size_t>(v)];
+  for (std::size_t sw = 0; sw < sr.vertices.size(); ++sw) {
+    const GraphVertex& gv = map_.vertices[static_cast<std::size_t>(sr.vertices[sw])];
     const Connection& c = map_.connections[static_cast<std::size_t>(gv.connection)];
     spec.connections.push_back(gv.connection);
     const Vec3 d = c.endpoint1 - c.endpoint0;
-    eta0.push_back(std::clamp((gv.position - c.endpoint0).dot(d) / std::max(1e-12, d.squaredNorm()), 0.0, 1.0));
+    double lo = 0.0, hi = 1.0;  // where the two planes meet (MsProblem bounds the crossing there)
+    switchGate(map_.planes[static_cast<std::size_t>(sr.planes[sw])].world_from_plane,
+               map_.planes[static_cast<std::size_t>(sr.planes[sw + 1])].world_from_plane, c.endpoint0, c.endpoint1,
+               config_.optimizer.max_switch_gap_m, &lo, &hi);
+    eta0.push_back(std::clamp((gv.position - c.endpoint0).dot(d) / std::max(1e-12, d.squaredNorm()), lo, hi));
   }
   std::vector<Polyline> lines(parts);
   {

@@ -57,6 +57,7 @@ const std::vector<Binding>& bindings() {
     PM_REAL("optimizer.time_weight", optimizer.time_weight, 1e-6, 1e6, "epsilon_T, weight of the duration [1/s]");
     PM_REAL("optimizer.constraint_margin", optimizer.constraint_margin, 0.0, 0.49, "constraints are imposed this fraction inside their limits");
     PM_REAL("optimizer.clearance_margin_m", optimizer.clearance_margin_m, 0.0, 1.0, "the nodes keep d_s plus this from obstacles [m]");
+    PM_REAL("optimizer.max_switch_gap_m", optimizer.max_switch_gap_m, 0.0, 0.1, "the robot switches planes only where the two lie at most this apart: anywhere on a crease, on the stretch of a seam (between pieces of a curved ramp) where they meet [m]");
     PM_REAL("optimizer.min_segment_duration_s", optimizer.min_segment_duration_s, 1e-3, 10.0, "shortest segment [s]");
     PM_REAL("optimizer.max_segment_duration_s", optimizer.max_segment_duration_s, 0.1, 1000.0, "longest segment [s]");
     PM_REAL("optimizer.nominal_speed_fraction", optimizer.nominal_speed_fraction, 0.01, 1.0, "the initial guess drives at this fraction of the limit");

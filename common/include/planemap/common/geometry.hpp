@@ -25,4 +25,12 @@ Vec3 ascentDirection(const Vec3& normal);
 /// Inclination of a plane with unit normal n: angle to the world z axis, in [0, pi/2] [rad].
 double inclinationRad(const Vec3& normal);
 
+/// Where on the line e0 + eta (e1 - e0), eta in [0, 1], the robot may switch from plane a to
+/// plane b (frames with z = normal): where its projections onto the two planes lie at most
+/// max_gap_m apart. On a crease (the line on both planes) that is the whole line; on a seam
+/// between two pieces of a curved ramp, which part towards its ends, a stretch of it. Returns
+/// false (and the eta of the smallest gap in both) when no point is that close.
+bool switchGate(const Isometry3& a, const Isometry3& b, const Vec3& e0, const Vec3& e1, double max_gap_m, double* eta_lo,
+                double* eta_hi);
+
 }  // namespace planemap

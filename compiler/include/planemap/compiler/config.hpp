@@ -95,6 +95,7 @@ struct GridConfig {
 
 struct GraphConfig {
   double vertex_step_m = 0.05;        ///< step when searching a feasible vertex along a line [m]
+  double max_switch_gap_m = 0.005;    ///< a vertex lies where the two planes are at most this apart (a seam's pieces part towards its ends) [m]
 };
 
 struct CompilerConfig {

@@ -39,6 +39,7 @@ struct OptimizerConfig {
   double constraint_margin = 0.03;  ///< constraints are imposed this fraction inside the limits, so that
                                     ///< the trajectory between the nodes stays within them
   double clearance_margin_m = 0.03; ///< the nodes keep d_s plus this from obstacles, for the same reason [m]
+  double max_switch_gap_m = 0.005;  ///< the robot switches planes where the two lie at most this apart (all of a crease, a stretch of a seam) [m]
   double min_segment_duration_s = 0.2;  ///< [s]
   double max_segment_duration_s = 4.0;  ///< [s]; with max_segment_length_m it bounds the node spacing
   double nominal_speed_fraction = 0.5;  ///< the initial guess drives at this fraction of the limit
