@@ -120,9 +120,8 @@ TEST(RealData, MultilayerScene20PlatformReachableFromTheGround) {
 // chains of inclined pieces joined along their seams. Plainly there (the data README: "several
 // levels up to about 21 m, a flat yard between"): the top level (a floor of 100 m^2 or more
 // above 19 m) is reachable from the yard (the largest floor) through the graph, up the east
-// tower. What this does not show (docs/compiler-results.md): the west tower is not joined to the
-// yard, and the outer lane meets the top level through a parapet gap the robot's clearance does
-// not fit, so the planner reaches the last ramp piece below the top, not the top floor.
+// tower (the planner drives it: RuntimePlanRealData.SpiralRampsFromTheYardOntoTheTopLevel).
+// What this does not show (docs/compiler-results.md): the west tower is not joined to the yard.
 TEST(RealData, SpiralRampsTopLevelReachableFromTheYard) {
   REQUIRE_SHARED_DATA("spiral_ramps.pcd");
   const Map map = compile("spiral_ramps.pcd");

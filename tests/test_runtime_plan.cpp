@@ -5,11 +5,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <set>
 #include <thread>
 
 #include "compiled_scene.hpp"
 #include "planemap/common/geometry.hpp"
+#include "planemap/compiler/pipeline.hpp"
 #include "planemap/runtime/planner.hpp"
 
 namespace planemap::runtime {
@@ -183,6 +185,32 @@ TEST(RuntimePlan, OneMapSharedByThreads) {
     });
   for (auto& t : threads) t.join();
   for (double d : durations) EXPECT_DOUBLE_EQ(d, ref.duration_s);
+}
+
+// The stretch case of ../shared/data: a 0.2 m voxel map of two helical ramp towers. The robot
+// drives from the yard up the east tower to the top level (20.2 m), which its outer lane meets
+// only through a parapet gap narrower than the robot's clearance: the way up is the inner
+// lane, a tight helix whose pieces are steeper and trimmed (compiler, terrace stage).
+TEST(RuntimePlanRealData, SpiralRampsFromTheYardOntoTheTopLevel) {
+  const std::string file = std::string(PLANEMAP_SHARED_DATA_DIR) + "/spiral_ramps.pcd";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "skipped: " << file << " is absent (../shared/data sits beside the clone in CI)";
+  Map map;
+  compiler::CompileReport report;
+  const Status s = compiler::compileFiles({file}, compiler::CompilerConfig{}, &map, &report);
+  ASSERT_TRUE(s.ok()) << s.toString();
+  Query q;
+  q.start.position = Vec3(-15.0, -10.0, 0.2);  // the yard
+  q.start.yaw_rad = 0.0;
+  q.goal.position = Vec3(-20.0, -27.0, 20.2);  // the top level, between the towers
+  q.goal.yaw_rad = M_PI;
+  const PlannerConfig config;
+  const PlanResult r = Planner(map, config).plan(q);
+  std::printf("spiral_ramps yard -> top: %s, %zu planes, %.1f m, %.1f s, optimise %.0f ms, worst %.1f%% (%s)\n", toString(r.status),
+              r.planes.size(), r.length_m, r.duration_s, r.timings.optimize_ms, 100 * (1 + r.check.worstViolation()),
+              r.check.worstName());
+  checkPlan(map, q, r, config, "spiral_ramps yard -> top");
+  ASSERT_FALSE(r.planes.empty());
+  EXPECT_GT(map.planes[static_cast<std::size_t>(r.planes.back())].world_from_plane.translation().z(), 20.0);
 }
 
 }  // namespace

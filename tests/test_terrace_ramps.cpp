@@ -128,5 +128,82 @@ TEST(TerraceRamps, HelicalRampIsAChainOfConnectedPieces) {
                        << map.connections.size() << " connections, " << map.edges.size() << " edges)";
 }
 
+/// A tight helix, as the inner lane of a parking-garage tower: radius 1-6 m, rising 7 m per turn
+/// (15.6 deg at r = 4 m; 10.5 deg at its outer edge, 48 deg at its inner one), half a turn
+/// (y >= 0) from a yard at z 0 (x > 3, y < 0) to a landing at 3.5 m (x < -3, y < 0), both
+/// deeper than any terrace. Its terraces are about 4 cells deep mid-lane, under
+/// min_tread_cells, and twist more across the lane than one plane through two of them follows.
+constexpr double kHelixRise = 7.0, kHelixTurn = 0.5, kHelixInner = 1.0, kHelixOuter = 6.0;
+PointCloud tightHelix() {
+  PointCloud c;
+  for (int i = -60; i <= 60; ++i) {
+    for (int j = -60; j <= 40; ++j) {
+      const double x = i * kQ, y = j * kQ, r = std::hypot(x, y);
+      double a = std::atan2(y, x);  // 0 at +x, rising counter-clockwise
+      if (a < -0.5 * M_PI) a += 2.0 * M_PI;
+      double z;
+      if (y < 0.0 && y >= -10.0 && x > 3.0 && x < 12.0 && !(r <= kHelixOuter && a >= 0.0)) {
+        z = 0.0;
+      } else if (r >= kHelixInner && r <= kHelixOuter && a >= 0.0 && a <= kHelixTurn * 2.0 * M_PI) {
+        z = kHelixRise * a / (2.0 * M_PI);
+      } else if (x < -3.0 && x > -12.0 && y < 0.0 && y >= -10.0 && a > kHelixTurn * 2.0 * M_PI) {
+        z = kHelixRise * kHelixTurn;
+      } else {
+        continue;
+      }
+      c.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(quantised(z)));
+    }
+  }
+  return c;
+}
+
+/// Whether the landing of tightHelix() is reachable from its yard through the graph of `map`.
+bool helixLandingReached(const Map& map) {
+  int yard = -1, landing = -1;
+  for (const Plane& p : map.planes) {
+    const double z = p.world_from_plane.translation().z();
+    if (p.kind == PlaneKind::kRamp) continue;
+    if (std::abs(z) < 0.1) yard = p.id;
+    if (std::abs(z - kHelixRise * kHelixTurn) < 0.15) landing = p.id;
+  }
+  EXPECT_GE(yard, 0) << "no yard";
+  EXPECT_GE(landing, 0) << "no landing";
+  return yard >= 0 && landing >= 0 && reachablePlanes(map, yard).count(landing) > 0;
+}
+
+TEST(TerraceRamps, TightHelixIsAChainOfSteeperTrimmedPieces) {
+  const PointCloud cloud = tightHelix();
+  const Map map = compile(cloud);
+  int ramps = 0;
+  for (const Plane& p : map.planes) {
+    if (p.kind != PlaneKind::kRamp) continue;
+    ++ramps;
+    // Each piece lies on the helicoid: its slope between the helix's at the outer edge and at
+    // r = 2 m, its centre's height the helix's at its angle within a step.
+    const Vec3 o = p.world_from_plane.translation();
+    const double slope = std::tan(p.inclination_rad);
+    EXPECT_GT(slope, kHelixRise / (2.0 * M_PI * kHelixOuter) - 0.02) << "plane " << p.id;
+    EXPECT_LT(slope, kHelixRise / (2.0 * M_PI * 2.0)) << "plane " << p.id;
+    double a = std::atan2(o.y(), o.x());
+    if (a < -0.5 * M_PI) a += 2.0 * M_PI;
+    const double r = std::hypot(o.x(), o.y());
+    if (r > kHelixInner && r < kHelixOuter && a > 0.2 && a < kHelixTurn * 2.0 * M_PI - 0.2) {
+      EXPECT_NEAR(o.z(), kHelixRise * a / (2.0 * M_PI), kQ) << "plane " << p.id;
+    }
+  }
+  EXPECT_GE(ramps, 4) << "a tight helix needs several planar pieces";
+  EXPECT_TRUE(helixLandingReached(map)) << "the landing is not reachable from the yard (" << ramps << " ramp pieces, "
+                                        << map.connections.size() << " connections, " << map.edges.size() << " edges)";
+
+  // Each rule is needed: without the helix rule its terraces are a stair's, too shallow for a
+  // straight ramp; with pieces that keep every point no two terraces fit one plane at its foot.
+  CompilerConfig straight_only;
+  straight_only.terraces.min_helix_tread_cells = 0.0;
+  EXPECT_FALSE(helixLandingReached(compile(cloud, straight_only))) << "reached without the helix rule";
+  CompilerConfig untrimmed;
+  untrimmed.terraces.helix_keep_fraction = 1.0;
+  EXPECT_FALSE(helixLandingReached(compile(cloud, untrimmed))) << "reached without trimming";
+}
+
 }  // namespace
 }  // namespace planemap::compiler

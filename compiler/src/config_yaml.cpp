@@ -67,6 +67,9 @@ std::vector<Binding> bindings() {
   PM_REAL("terraces.normal_deg", terraces.normal_deg, 0.0, 80.0, "terrace points have normals this close to vertical [deg]");
   PM_REAL("terraces.min_step_length_m", terraces.min_step_length_m, 0.0, 100.0, "consecutive terraces of a ramp share a step edge at least this long [m]");
   PM_REAL("terraces.min_tread_cells", terraces.min_tread_cells, 1.0, 100.0, "a ramp rises at most one step per this many lattice cells (steeper chains are left to the stair stage)");
+  PM_REAL("terraces.min_helix_tread_cells", terraces.min_helix_tread_cells, 0.0, 100.0, "... a helical ramp (a chain of terraces that turns) at most one per this many (0 turns helices off)");
+  PM_REAL("terraces.min_helix_turn_deg", terraces.min_helix_turn_deg, 0.0, 3600.0, "a chain of terraces whose heading turns this far in all is a helix, not a straight flight [deg]");
+  PM_REAL("terraces.helix_keep_fraction", terraces.helix_keep_fraction, 0.5, 1.0, "a helical ramp's piece may leave out the fringe of its terraces that one plane does not follow (a tight helix's steep inner edge), keeping at least this fraction of their points (1: keep all)");
   PM_REAL("terraces.max_tread_depth_m", terraces.max_tread_depth_m, 0.0, 1000.0, "a terrace deeper than this (its smaller horizontal extent) is a floor or a landing where a ramp starts or ends, not one of its steps [m]");
   PM_REAL("terraces.centre_tolerance", terraces.centre_tolerance, 0.0, 1.0, "a ramp piece's terraces lie within this fraction of a step of its plane, on average");
   PM_REAL("terraces.surface_tolerance", terraces.surface_tolerance, 0.0, 2.0, "... and each of its points within half a step (the staircase) plus this fraction of a step (a curved ramp's twist)");

@@ -64,8 +64,11 @@ struct RampFit {
   Vec3 normal() const { return Vec3(-slope * run.x(), -slope * run.y(), 1.0).normalized(); }
 };
 
-RampFit fitRamp(const AnalysedCloud& cloud, const std::vector<Terrace>& terraces, const std::vector<int>& chain,
-                std::size_t first, std::size_t last) {
+/// The points of consecutive terraces a piece is fitted through (all of each, or a helix's
+/// inliers).
+using TerracePoints = std::vector<const std::vector<int>*>;
+
+RampFit fitRamp(const AnalysedCloud& cloud, const TerracePoints& points) {
   RampFit f;
   struct Centre {
     Eigen::Vector2d xy = Eigen::Vector2d::Zero();
@@ -73,13 +76,13 @@ RampFit fitRamp(const AnalysedCloud& cloud, const std::vector<Terrace>& terraces
   };
   std::vector<Centre> centres;
   double wsum = 0.0;
-  for (std::size_t k = first; k <= last; ++k) {
+  for (const std::vector<int>* terrace : points) {
     Centre c;
-    for (int i : terraces[static_cast<std::size_t>(chain[k])].indices) {
+    for (int i : *terrace) {
       c.xy += cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>();
       c.z += static_cast<double>(cloud.points[static_cast<std::size_t>(i)].z());
     }
-    c.w = static_cast<double>(terraces[static_cast<std::size_t>(chain[k])].indices.size());
+    c.w = static_cast<double>(terrace->size());
     c.xy /= c.w;
     c.z /= c.w;
     f.origin += c.w * c.xy;
@@ -101,16 +104,15 @@ RampFit fitRamp(const AnalysedCloud& cloud, const std::vector<Terrace>& terraces
   }
   f.slope = suu > 1e-9 ? suz / suu : 0.0;
   if (f.slope < 0.0) f.run = -f.run, f.slope = -f.slope;
-  for (std::size_t k = first; k <= last; ++k) {
-    const Terrace& t = terraces[static_cast<std::size_t>(chain[k])];
+  for (const std::vector<int>* terrace : points) {
     double sum = 0.0;
-    for (int i : t.indices) {
+    for (int i : *terrace) {
       const Point3f& p = cloud.points[static_cast<std::size_t>(i)];
       const double r = static_cast<double>(p.z()) - f.height(p);
       sum += r;
       f.worst_point_m = std::max(f.worst_point_m, std::abs(r));
     }
-    f.worst_centre_m = std::max(f.worst_centre_m, std::abs(sum / static_cast<double>(t.indices.size())));
+    f.worst_centre_m = std::max(f.worst_centre_m, std::abs(sum / static_cast<double>(terrace->size())));
   }
   return f;
 }
@@ -197,14 +199,14 @@ std::map<std::pair<int, int>, int> stepLengths(const TerraceGrid& grid) {
 
 /// Stage step 3. Chains, from their foot up: a terrace and the one above it are consecutive
 /// when each is the other's longest step. Only treads chain: a terrace deeper than
-/// max_tread_depth_m is a floor or a landing, one shallower than min_tread_cells a stair's
-/// tread (left to the stair stage).
+/// max_tread_depth_m is a floor or a landing, one shallower than min_cells a stair's tread
+/// (left to the stair stage).
 std::vector<std::vector<int>> chainTerraces(const std::vector<Terrace>& terraces, const std::vector<double>& depth,
                                             const std::map<std::pair<int, int>, int>& contact, int min_contact,
-                                            const TerraceConfig& config, double g) {
+                                            const TerraceConfig& config, double min_cells, double g) {
   std::vector<char> tread(terraces.size(), 0);
   for (std::size_t t = 0; t < terraces.size(); ++t) {
-    tread[t] = terraces[t].indices.size() >= 3 && depth[t] >= (config.min_tread_cells - 1.0) * g &&
+    tread[t] = terraces[t].indices.size() >= 3 && depth[t] >= (min_cells - 1.0) * g &&
                depth[t] <= config.max_tread_depth_m;
   }
   std::vector<int> best_up(terraces.size(), -1), best_down(terraces.size(), -1);
@@ -248,31 +250,126 @@ struct Piece {
   RampFit fit;
 };
 
+/// How far a chain turns [deg]: the summed change of heading along its terraces' centres,
+/// taken every few terraces (one terrace's centre wanders with its outline). A straight flight
+/// turns by its noise; a helix by a full turn per storey.
+double chainTurnDeg(const AnalysedCloud& cloud, const std::vector<Terrace>& terraces, const std::vector<int>& chain) {
+  constexpr std::size_t kStride = 3;
+  std::vector<Eigen::Vector2d> centres;
+  for (std::size_t k = 0; k < chain.size(); k += kStride) {
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    const std::vector<int>& idx = terraces[static_cast<std::size_t>(chain[k])].indices;
+    for (int i : idx) c += cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>();
+    centres.push_back(c / static_cast<double>(idx.size()));
+  }
+  double turn = 0.0;
+  for (std::size_t k = 2; k < centres.size(); ++k) {
+    const Eigen::Vector2d a = centres[k - 1] - centres[k - 2], b = centres[k] - centres[k - 1];
+    if (a.norm() < 1e-9 || b.norm() < 1e-9) continue;
+    turn += std::abs(std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b)));
+  }
+  return turn / kDeg;
+}
+
+/// The points of terraces first..last of a chain within `tolerance` of `fit`, terrace by terrace.
+std::vector<std::vector<int>> pointsNear(const AnalysedCloud& cloud, const std::vector<Terrace>& terraces,
+                                         const std::vector<int>& chain, std::size_t first, std::size_t last,
+                                         const RampFit& fit, double tolerance) {
+  std::vector<std::vector<int>> near;
+  for (std::size_t k = first; k <= last; ++k) {
+    near.emplace_back();
+    for (int i : terraces[static_cast<std::size_t>(chain[k])].indices) {
+      const Point3f& p = cloud.points[static_cast<std::size_t>(i)];
+      if (std::abs(static_cast<double>(p.z()) - fit.height(p)) <= tolerance) near.back().push_back(i);
+    }
+  }
+  return near;
+}
+
+TerracePoints pointers(const std::vector<std::vector<int>>& lists) {
+  TerracePoints out;
+  for (const std::vector<int>& l : lists) out.push_back(&l);
+  return out;
+}
+
+/// How a chain is cut into pieces: how steep a piece may be, and whether a piece may leave a
+/// fringe of its terraces out (a tight helix twists more across its lane than one plane
+/// follows: its inner edge is steeper than its outer one).
+struct CutRule {
+  double max_incl_rad = 0.0;
+  bool trim = false;
+  double keep_fraction = 1.0;  ///< a trimmed piece keeps at least this fraction of its terraces' points
+};
+
 /// Stage step 4. Each chain cut, from its foot, into pieces of as many consecutive terraces as
 /// one plane fits: each terrace's mean height within centre_tolerance of a step of it, every
 /// point within half a step plus surface_tolerance, the terraces about equally deep (one
-/// slope; a landing is not a step), no steeper than min_tread_cells cells per step.
+/// slope; a landing is not a step), no steeper than the rule allows. Where no two terraces fit
+/// whole and the rule trims, the plane is refitted through the points near it: a piece then
+/// keeps at least the rule's keep_fraction of its terraces' points (every terrace at least half
+/// its own), and the rest stay where they were.
 void cutIntoPieces(const AnalysedCloud& cloud, const std::vector<int>& chain, const std::vector<double>& depth,
-                   const TerraceConfig& config, const ClassifyConfig& classify, double q, double g,
-                   std::vector<Terrace>* terraces, std::vector<Piece>* pieces) {
+                   const TerraceConfig& config, const CutRule& rule, double q, std::vector<Terrace>* terraces,
+                   std::vector<Piece>* pieces) {
+  constexpr std::size_t kTrimFirst = 3;  // a trimmed piece's first fit may span up to this many terraces
   const double centre_tol = config.centre_tolerance * q;
-  const double max_incl = std::min(classify.max_traversable_deg * kDeg, std::atan(q / (config.min_tread_cells * g)));
+  const double point_tol = (0.5 + config.surface_tolerance) * q;
+  auto fits = [&](const RampFit& f) {
+    return f.worst_centre_m <= centre_tol && f.worst_point_m <= point_tol && f.inclinationRad() <= rule.max_incl_rad;
+  };
   std::size_t i = 0;
   while (i + 1 < chain.size()) {
     std::size_t best = i;
     RampFit best_fit;
+    std::vector<std::vector<int>> best_points;  // a trimmed piece's points, terrace by terrace
     double shallowest = depth[static_cast<std::size_t>(chain[i])], deepest = shallowest;
+    TerracePoints whole{&(*terraces)[static_cast<std::size_t>(chain[i])].indices};
     for (std::size_t j = i + 1; j < chain.size(); ++j) {
       shallowest = std::min(shallowest, depth[static_cast<std::size_t>(chain[j])]);
       deepest = std::max(deepest, depth[static_cast<std::size_t>(chain[j])]);
       if (deepest > kMaxDepthRatio * shallowest) break;
-      const RampFit f = fitRamp(cloud, *terraces, chain, i, j);
-      if (f.worst_centre_m > centre_tol || f.worst_point_m > (0.5 + config.surface_tolerance) * q ||
-          f.inclinationRad() > max_incl) {
-        break;
-      }
+      whole.push_back(&(*terraces)[static_cast<std::size_t>(chain[j])].indices);
+      const RampFit f = fitRamp(cloud, whole);
+      if (!fits(f)) break;
       best = j;
       best_fit = f;
+    }
+    whole.resize(1);
+    shallowest = deepest = depth[static_cast<std::size_t>(chain[i])];
+    // Trimmed: where no two terraces fit whole, and where one terrace would be left alone at
+    // the chain's end (the piece before it takes it).
+    const std::size_t whole_best = best;
+    const bool trim = rule.trim && (best == i || best + 2 == chain.size());
+    for (std::size_t j = i + 1; trim && j < chain.size(); ++j) {
+      shallowest = std::min(shallowest, depth[static_cast<std::size_t>(chain[j])]);
+      deepest = std::max(deepest, depth[static_cast<std::size_t>(chain[j])]);
+      if (deepest > kMaxDepthRatio * shallowest) break;
+      whole.push_back(&(*terraces)[static_cast<std::size_t>(chain[j])].indices);
+      if (j <= whole_best) continue;
+      RampFit f = fitRamp(cloud, whole);
+      std::vector<std::vector<int>> near;
+      for (int round = 0; round < 3; ++round) {  // refit through the points near the last fit
+        near = pointsNear(cloud, *terraces, chain, i, j, f, point_tol);
+        if (std::any_of(near.begin(), near.end(), [](const std::vector<int>& n) { return n.size() < 3; })) break;
+        f = fitRamp(cloud, pointers(near));
+      }
+      near = pointsNear(cloud, *terraces, chain, i, j, f, point_tol);
+      std::size_t all = 0, in = 0;
+      bool each = true;
+      for (std::size_t k = i; k <= j; ++k) {
+        const std::size_t n = (*terraces)[static_cast<std::size_t>(chain[k])].indices.size();
+        all += n;
+        in += near[k - i].size();
+        each = each && 2 * near[k - i].size() >= n;
+      }
+      const RampFit trimmed = fitRamp(cloud, pointers(near));
+      if (!each || static_cast<double>(in) < rule.keep_fraction * static_cast<double>(all) || !fits(trimmed)) {
+        if (best > i || j + 1 >= i + kTrimFirst) break;  // two terraces' centres set the run poorly: try three
+        continue;
+      }
+      best = j;
+      best_fit = trimmed;
+      best_points = std::move(near);
     }
     if (best == i) {
       ++i;
@@ -281,10 +378,22 @@ void cutIntoPieces(const AnalysedCloud& cloud, const std::vector<int>& chain, co
     Piece piece;
     piece.terraces.assign(chain.begin() + static_cast<long>(i), chain.begin() + static_cast<long>(best) + 1);
     piece.fit = best_fit;
-    for (int m : piece.terraces) {
-      Terrace& t = (*terraces)[static_cast<std::size_t>(m)];
+    for (std::size_t k = 0; k < piece.terraces.size(); ++k) {
+      Terrace& t = (*terraces)[static_cast<std::size_t>(piece.terraces[k])];
       t.piece = static_cast<int>(pieces->size());
-      piece.plane.indices.insert(piece.plane.indices.end(), t.indices.begin(), t.indices.end());
+      if (best_points.empty()) {
+        piece.plane.indices.insert(piece.plane.indices.end(), t.indices.begin(), t.indices.end());
+        continue;
+      }
+      const std::vector<int>& taken = best_points[k];
+      piece.plane.indices.insert(piece.plane.indices.end(), taken.begin(), taken.end());
+      std::vector<int> rest;  // taken is a subsequence of the terrace's points
+      std::size_t m = 0;
+      for (int idx : t.indices) {
+        if (m < taken.size() && taken[m] == idx) ++m;
+        else rest.push_back(idx);
+      }
+      t.indices.swap(rest);
     }
     pieces->push_back(std::move(piece));
     i = best + 1;
@@ -405,10 +514,31 @@ TerraceCounts mergeTerraceRamps(const AnalysedCloud& cloud, const TerraceConfig&
   for (std::size_t t = 0; t < terraces.size(); ++t) {
     if (terraces[t].indices.size() >= 3) depth[t] = detail::minorHorizontalExtent(cloud, terraces[t].indices);
   }
+  // Straight chains of terraces at least min_tread_cells deep; where a chain of shallower
+  // terraces (down to min_helix_tread_cells) turns like a helix, it replaces the chains it
+  // overlaps (no straight stair flight turns).
+  const double max_incl = classify.max_traversable_deg * kDeg;
+  std::vector<std::pair<std::vector<int>, CutRule>> cuts;
+  std::vector<char> in_helix(terraces.size(), 0);
+  if (config.min_helix_tread_cells > 0.0 && config.min_helix_tread_cells < config.min_tread_cells) {
+    const CutRule helix{std::min(max_incl, std::atan(q / (config.min_helix_tread_cells * g))), config.helix_keep_fraction < 1.0,
+                        config.helix_keep_fraction};
+    for (std::vector<int>& chain : chainTerraces(terraces, depth, contact, min_contact, config, config.min_helix_tread_cells, g)) {
+      if (chainTurnDeg(cloud, terraces, chain) < config.min_helix_turn_deg) continue;
+      for (int t : chain) in_helix[static_cast<std::size_t>(t)] = 1;
+      cuts.emplace_back(std::move(chain), helix);
+    }
+  }
+  const CutRule straight{std::min(max_incl, std::atan(q / (config.min_tread_cells * g))), false};
+  for (std::vector<int>& chain : chainTerraces(terraces, depth, contact, min_contact, config, config.min_tread_cells, g)) {
+    if (std::none_of(chain.begin(), chain.end(), [&](int t) { return in_helix[static_cast<std::size_t>(t)] != 0; })) {
+      cuts.emplace_back(std::move(chain), straight);
+    }
+  }
   std::vector<Piece> pieces;
-  for (const std::vector<int>& chain : chainTerraces(terraces, depth, contact, min_contact, config, g)) {
+  for (const auto& [chain, rule] : cuts) {
     ++counts.chains;
-    cutIntoPieces(cloud, chain, depth, config, classify, q, g, &terraces, &pieces);
+    cutIntoPieces(cloud, chain, depth, config, rule, q, &terraces, &pieces);
   }
   if (pieces.empty()) return counts;
   takeEndStrips(cloud, contact, min_contact, q, &terraces, &pieces);

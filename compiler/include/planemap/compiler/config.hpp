@@ -45,6 +45,9 @@ struct TerraceConfig {
   double normal_deg = 40.0;           ///< terrace points have normals this close to vertical [deg]
   double min_step_length_m = 0.8;     ///< consecutive terraces share a step at least this long [m]
   double min_tread_cells = 6.0;       ///< a ramp's terraces are at least this many lattice cells deep (steeper ones are stairs)
+  double min_helix_tread_cells = 3.0; ///< ... a helix's (a chain that turns) at least this many (0 turns helices off)
+  double min_helix_turn_deg = 90.0;   ///< a chain whose heading turns this far in all is a helix [deg]
+  double helix_keep_fraction = 0.8;   ///< a helix's piece may leave out the fringe a plane does not follow, keeping this fraction (1: all)
   double max_tread_depth_m = 8.0;     ///< a terrace deeper than this is a floor or a landing, not a step of a ramp [m]
   double centre_tolerance = 0.25;     ///< a piece's terraces lie this fraction of a quantum from its plane on average
   double surface_tolerance = 0.5;     ///< ... and every point within half a quantum (the staircase) plus this fraction of one
