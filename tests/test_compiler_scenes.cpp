@@ -112,6 +112,18 @@ TEST(CompilerScene, PlanesSeed6MatchesGroundTruth) {
   for (const std::string& f : cmp.failures) ADD_FAILURE() << f;
 }
 
+// At sampling seed 4, `planes` had an extra 2 m^2 "stair" of 9 deg on the ground: noise on the
+// ground slab and its underside (0.2 m below) formed level patches of a dozen points a riser
+// apart, chained as treads. And stair_a took a 206-point piece of the upper floor beside its
+// top as its top tread: 21 % too much Safe area and its top line 15 cm off (the piece tilted
+// the flight's fit by 0.7 deg). Every criterion holds.
+TEST(CompilerScene, PlanesSeed4MatchesGroundTruth) {
+  const Compiled c = compileScene("planes", 400, 4);
+  const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map);
+  std::printf("%s", cmp.report.c_str());
+  for (const std::string& f : cmp.failures) ADD_FAILURE() << f;
+}
+
 // The same input gives the same map, dataset by dataset and byte for byte.
 TEST(CompilerDeterminism, SameCloudSameBytes) {
   const Compiled a = compileScene("platform", 250);

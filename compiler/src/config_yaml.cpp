@@ -80,6 +80,7 @@ std::vector<Binding> bindings() {
   PM_REAL("stairs.tread_normal_deg", stairs.tread_normal_deg, 0.0, 45.0, "unsegmented points with normals this close to vertical may be tread points [deg]");
   PM_REAL("stairs.tread_height_tol_m", stairs.tread_height_tol_m, 0.005, 0.5, "points of one tread lie within this of their neighbours' height [m]");
   PM_INT("stairs.min_treads", stairs.min_treads, 2, 1000, "a stair flight has at least this many treads");
+  PM_INT("stairs.min_median_tread_points", stairs.min_median_tread_points, 1, 100000, "a flight chained from level patches of the unsegmented points has a median tread of at least this many points (noise on a slab and its underside forms patches of about a dozen, a riser apart)");
   PM_REAL("stairs.min_flight_area_m2", stairs.min_flight_area_m2, 0.0, 1000.0, "a stair flight covers at least this much [m^2]");
   PM_REAL("stairs.min_fill_ratio", stairs.min_fill_ratio, 0.0, 1.0, "... and fills this fraction of its bounding rectangle");
   PM_REAL("merge.coplanar_angle_deg", merge.coplanar_angle_deg, 0.0, 45.0, "coplanar planes: normals within this [deg]");

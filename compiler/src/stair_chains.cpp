@@ -78,19 +78,31 @@ std::vector<int> besideTheFlightDropped(const AnalysedCloud& cloud, const std::v
     for (int i : treads[static_cast<std::size_t>(t)].indices) c += cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>();
     centres.push_back(c / static_cast<double>(treads[static_cast<std::size_t>(t)].indices.size()));
   }
-  // The line through the centres of the treads proper, and their span square to it.
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  int n = 0;
+  // The flight's ascent: the median heading from each tread proper to the next one up (a
+  // landing patch at an end, off to the side, turns one of these, not the median); the span
+  // of the treads proper is square to it.
+  std::vector<std::size_t> order;
   for (std::size_t k = 0; k < members.size(); ++k) {
-    if (proper(k)) mean += centres[k], ++n;
+    if (proper(k)) order.push_back(k);
   }
-  if (n < 2) return members;
-  mean /= n;
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (std::size_t k = 0; k < members.size(); ++k) {
-    if (proper(k)) cov += (centres[k] - mean) * (centres[k] - mean).transpose();
+  if (order.size() < 3) return members;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return treads[static_cast<std::size_t>(members[a])].z < treads[static_cast<std::size_t>(members[b])].z;
+  });
+  Eigen::Vector2d overall = centres[order.back()] - centres[order.front()];
+  if (overall.norm() < 1e-9) return members;
+  overall.normalize();
+  std::vector<double> turns;  // each step's heading relative to the overall one
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    const Eigen::Vector2d d = centres[order[k]] - centres[order[k - 1]];
+    if (d.norm() > 1e-9) turns.push_back(std::atan2(overall.x() * d.y() - overall.y() * d.x(), overall.dot(d)));
   }
-  const Eigen::Vector2d across = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(0);
+  if (turns.empty()) return members;
+  std::nth_element(turns.begin(), turns.begin() + static_cast<long>(turns.size() / 2), turns.end());
+  const double turn = turns[turns.size() / 2];
+  const Eigen::Vector2d ascent(std::cos(turn) * overall.x() - std::sin(turn) * overall.y(),
+                               std::sin(turn) * overall.x() + std::cos(turn) * overall.y());
+  const Eigen::Vector2d across(-ascent.y(), ascent.x());
   double span_lo = 1e300, span_hi = -1e300;
   for (std::size_t k = 0; k < members.size(); ++k) {
     if (!proper(k)) continue;
@@ -100,9 +112,24 @@ std::vector<int> besideTheFlightDropped(const AnalysedCloud& cloud, const std::v
       span_hi = std::max(span_hi, a);
     }
   }
+  // A patch at the chain's top or bottom, as big as a tread or bigger, whose centre lies a
+  // quarter of the flight's width or more off the middle of the treads' centres is a piece of
+  // the floor or landing beside the flight's end, not a tread (a tread a scan split in two, or
+  // saw only in part, is smaller).
+  std::vector<double> across_centres;
+  double z_lo = 1e300, z_hi = -1e300;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    z_lo = std::min(z_lo, treads[static_cast<std::size_t>(members[k])].z);
+    z_hi = std::max(z_hi, treads[static_cast<std::size_t>(members[k])].z);
+    if (proper(k)) across_centres.push_back(across.dot(centres[k]));
+  }
+  std::nth_element(across_centres.begin(), across_centres.begin() + static_cast<long>(across_centres.size() / 2), across_centres.end());
+  const double middle = across_centres[across_centres.size() / 2];
   std::vector<int> kept;
   for (std::size_t k = 0; k < members.size(); ++k) {
-    const double a = across.dot(centres[k]);
+    const double a = across.dot(centres[k]), z = treads[static_cast<std::size_t>(members[k])].z;
+    const bool end_landing = (z == z_lo || z == z_hi) && sizes[k] >= median && std::abs(a - middle) > 0.25 * (span_hi - span_lo);
+    if (end_landing) continue;
     if (proper(k) || (a >= span_lo && a <= span_hi)) kept.push_back(members[k]);
   }
   return kept;
@@ -263,6 +290,12 @@ std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const 
     }
     fit(slots, slots.size(), &stair);
     if (distinct_heights(slots) < config.min_treads) continue;
+    // Noise on a slab and its underside forms level patches of a dozen points a riser apart;
+    // a flight's treads hold many more.
+    std::vector<std::size_t> sizes;
+    for (int t : slots) sizes.push_back(treads[static_cast<std::size_t>(t)].indices.size());
+    std::nth_element(sizes.begin(), sizes.begin() + static_cast<long>(sizes.size() / 2), sizes.end());
+    if (static_cast<int>(sizes[sizes.size() / 2]) < config.min_median_tread_points) continue;
     std::sort(stair.indices.begin(), stair.indices.end());
     detail::fitPlane(cloud, &stair);
     stair.kind = PlaneKind::kStair;

@@ -61,6 +61,7 @@ struct StairConfig {
   double tread_normal_deg = 40.0;     ///< unsegmented points with normals this close to vertical may be tread points [deg]
   double tread_height_tol_m = 0.04;   ///< points of one tread lie within this of their neighbours' height [m]
   int min_treads = 3;                 ///< a flight has at least this many treads
+  int min_median_tread_points = 30;   ///< ... and a flight chained from level patches a median tread of at least this many points
   double min_flight_area_m2 = 1.0;    ///< a flight covers at least this much [m^2]
   double min_fill_ratio = 0.6;        ///< ... and fills this fraction of its bounding rectangle
 };
