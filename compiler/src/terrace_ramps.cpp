@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <unordered_map>
 
@@ -301,20 +302,66 @@ struct CutRule {
   double keep_fraction = 1.0;  ///< a trimmed piece keeps at least this fraction of its terraces' points
 };
 
+/// A helix's trimmed piece from terrace `first` of a chain: the longest run of terraces, past
+/// `at_least` (the end of the piece that fits whole, or first), whose points near one plane
+/// (refitted through them, three rounds) are at least keep_fraction of theirs and half of each
+/// terrace's. Two terraces' centres set the run poorly, so a first piece may need three.
+/// Returns the piece's last terrace (at_least when no trimmed run is longer).
+std::size_t trimmedPiece(const AnalysedCloud& cloud, const std::vector<Terrace>& terraces, const std::vector<int>& chain,
+                         const std::vector<double>& depth, const CutRule& rule, std::size_t first, std::size_t at_least,
+                         double point_tol, const std::function<bool(const RampFit&)>& fits, RampFit* fit,
+                         std::vector<std::vector<int>>* points) {
+  constexpr std::size_t kFirstFit = 3;  // a first trimmed piece may need this many terraces
+  std::size_t best = at_least;
+  double shallowest = depth[static_cast<std::size_t>(chain[first])], deepest = shallowest;
+  TerracePoints whole{&terraces[static_cast<std::size_t>(chain[first])].indices};
+  for (std::size_t j = first + 1; j < chain.size(); ++j) {
+    shallowest = std::min(shallowest, depth[static_cast<std::size_t>(chain[j])]);
+    deepest = std::max(deepest, depth[static_cast<std::size_t>(chain[j])]);
+    if (deepest > kMaxDepthRatio * shallowest) break;
+    whole.push_back(&terraces[static_cast<std::size_t>(chain[j])].indices);
+    if (j <= at_least) continue;
+    RampFit f = fitRamp(cloud, whole);
+    std::vector<std::vector<int>> near;
+    for (int round = 0; round < 3; ++round) {
+      near = pointsNear(cloud, terraces, chain, first, j, f, point_tol);
+      if (std::any_of(near.begin(), near.end(), [](const std::vector<int>& n) { return n.size() < 3; })) break;
+      f = fitRamp(cloud, pointers(near));
+    }
+    near = pointsNear(cloud, terraces, chain, first, j, f, point_tol);
+    std::size_t all = 0, in = 0;
+    bool each = true;
+    for (std::size_t k = first; k <= j; ++k) {
+      const std::size_t n = terraces[static_cast<std::size_t>(chain[k])].indices.size();
+      all += n;
+      in += near[k - first].size();
+      each = each && 2 * near[k - first].size() >= n;
+    }
+    const RampFit trimmed = fitRamp(cloud, pointers(near));
+    if (!each || static_cast<double>(in) < rule.keep_fraction * static_cast<double>(all) || !fits(trimmed)) {
+      if (best > first || j + 1 >= first + kFirstFit) break;
+      continue;
+    }
+    best = j;
+    *fit = trimmed;
+    *points = std::move(near);
+  }
+  return best;
+}
+
 /// Stage step 4. Each chain cut, from its foot, into pieces of as many consecutive terraces as
 /// one plane fits: each terrace's mean height within centre_tolerance of a step of it, every
 /// point within half a step plus surface_tolerance, the terraces about equally deep (one
-/// slope; a landing is not a step), no steeper than the rule allows. Where no two terraces fit
-/// whole and the rule trims, the plane is refitted through the points near it: a piece then
-/// keeps at least the rule's keep_fraction of its terraces' points (every terrace at least half
-/// its own), and the rest stay where they were.
+/// slope; a landing is not a step), no steeper than the rule allows. Where the rule trims, a
+/// trimmed piece is tried where no two terraces fit whole, and where one terrace would be left
+/// alone at the chain's end (the piece before it takes it); its other points stay where they
+/// were.
 void cutIntoPieces(const AnalysedCloud& cloud, const std::vector<int>& chain, const std::vector<double>& depth,
                    const TerraceConfig& config, const CutRule& rule, double q, std::vector<Terrace>* terraces,
                    std::vector<Piece>* pieces) {
-  constexpr std::size_t kTrimFirst = 3;  // a trimmed piece's first fit may span up to this many terraces
   const double centre_tol = config.centre_tolerance * q;
   const double point_tol = (0.5 + config.surface_tolerance) * q;
-  auto fits = [&](const RampFit& f) {
+  const std::function<bool(const RampFit&)> fits = [&](const RampFit& f) {
     return f.worst_centre_m <= centre_tol && f.worst_point_m <= point_tol && f.inclinationRad() <= rule.max_incl_rad;
   };
   std::size_t i = 0;
@@ -334,42 +381,8 @@ void cutIntoPieces(const AnalysedCloud& cloud, const std::vector<int>& chain, co
       best = j;
       best_fit = f;
     }
-    whole.resize(1);
-    shallowest = deepest = depth[static_cast<std::size_t>(chain[i])];
-    // Trimmed: where no two terraces fit whole, and where one terrace would be left alone at
-    // the chain's end (the piece before it takes it).
-    const std::size_t whole_best = best;
-    const bool trim = rule.trim && (best == i || best + 2 == chain.size());
-    for (std::size_t j = i + 1; trim && j < chain.size(); ++j) {
-      shallowest = std::min(shallowest, depth[static_cast<std::size_t>(chain[j])]);
-      deepest = std::max(deepest, depth[static_cast<std::size_t>(chain[j])]);
-      if (deepest > kMaxDepthRatio * shallowest) break;
-      whole.push_back(&(*terraces)[static_cast<std::size_t>(chain[j])].indices);
-      if (j <= whole_best) continue;
-      RampFit f = fitRamp(cloud, whole);
-      std::vector<std::vector<int>> near;
-      for (int round = 0; round < 3; ++round) {  // refit through the points near the last fit
-        near = pointsNear(cloud, *terraces, chain, i, j, f, point_tol);
-        if (std::any_of(near.begin(), near.end(), [](const std::vector<int>& n) { return n.size() < 3; })) break;
-        f = fitRamp(cloud, pointers(near));
-      }
-      near = pointsNear(cloud, *terraces, chain, i, j, f, point_tol);
-      std::size_t all = 0, in = 0;
-      bool each = true;
-      for (std::size_t k = i; k <= j; ++k) {
-        const std::size_t n = (*terraces)[static_cast<std::size_t>(chain[k])].indices.size();
-        all += n;
-        in += near[k - i].size();
-        each = each && 2 * near[k - i].size() >= n;
-      }
-      const RampFit trimmed = fitRamp(cloud, pointers(near));
-      if (!each || static_cast<double>(in) < rule.keep_fraction * static_cast<double>(all) || !fits(trimmed)) {
-        if (best > i || j + 1 >= i + kTrimFirst) break;  // two terraces' centres set the run poorly: try three
-        continue;
-      }
-      best = j;
-      best_fit = trimmed;
-      best_points = std::move(near);
+    if (rule.trim && (best == i || best + 2 == chain.size())) {
+      best = trimmedPiece(cloud, *terraces, chain, depth, rule, i, best, point_tol, fits, &best_fit, &best_points);
     }
     if (best == i) {
       ++i;
