@@ -198,7 +198,7 @@ void levelPatchesWithin(const AnalysedCloud& cloud, const std::vector<int>& poin
     // Noise can join a tread and a fringe of a level a small step from it (the top tread of
     // a flight and the underside of the floor it leads onto, 5 cm lower) through a few
     // columns. A patch a little too deep for a tread is split again with half the tolerance;
-    // where that leaves one level, shallow part with most (80 %) of its points and parts off
+    // where that leaves one level, shallow part with most (70 %) of its points and parts off
     // the rest (10 or more points, their mean height at least half that tolerance away), the
     // part stands. (Two levels of similar size a small step apart stay one patch, too deep to
     // be a tread.)
@@ -209,7 +209,7 @@ void levelPatchesWithin(const AnalysedCloud& cloud, const std::vector<int>& poin
       for (std::size_t k = 0; k < parts.size(); ++k) {
         if (main == parts.size() || parts[k].indices.size() > parts[main].indices.size()) main = k;
       }
-      if (main == parts.size() || 5 * parts[main].indices.size() < 4 * p.indices.size()) continue;
+      if (main == parts.size() || 10 * parts[main].indices.size() < 7 * p.indices.size()) continue;
       double rest_z = 0.0;
       const std::size_t rest = p.indices.size() - parts[main].indices.size();
       for (int i : p.indices) rest_z += cloud.points[static_cast<std::size_t>(i)].z();
