@@ -197,25 +197,30 @@ void levelPatchesWithin(const AnalysedCloud& cloud, const std::vector<int>& poin
     const bool too_deep = depth > max_depth_m;
     // Noise can join a tread and a fringe of a level a small step from it (the top tread of
     // a flight and the underside of the floor it leads onto, 5 cm lower) through a few
-    // columns. A patch a little too deep for a tread is split again with half the tolerance;
-    // where that leaves one level, shallow part with most (70 %) of its points and parts off
-    // the rest (10 or more points, their mean height at least half that tolerance away), the
-    // part stands. (Two levels of similar size a small step apart stay one patch, too deep to
-    // be a tread.)
-    if (too_deep && depth <= 2.0 * max_depth_m && splits > 0) {
+    // columns. A patch too deep for a tread is split again with half the tolerance (parts too
+    // deep for a tread drop out). Its largest part stands, if the rest (10 or more points)
+    // lies at least half that tolerance away on average, when it holds most (70 %) of the
+    // patch and the patch is at most twice a tread deep (a tread and a fringe), or when it holds
+    // most of the parts a tread deep, at least min_median_tread_points, and the rest lies a
+    // whole tolerance away (a tread and the underside of a floor). (Two levels of similar size a
+    // small step apart stay one patch, too deep to be a tread.)
+    if (too_deep && splits > 0) {
       std::vector<Tread> parts;
       levelPatchesWithin(cloud, p.indices, config, spacing_m, max_depth_m, 0.5 * tol, splits - 1, &parts);
-      std::size_t main = parts.size();
+      std::size_t main = parts.size(), in_parts = 0;
       for (std::size_t k = 0; k < parts.size(); ++k) {
+        in_parts += parts[k].indices.size();
         if (main == parts.size() || parts[k].indices.size() > parts[main].indices.size()) main = k;
       }
-      if (main == parts.size() || 10 * parts[main].indices.size() < 7 * p.indices.size()) continue;
+      if (main == parts.size()) continue;
+      const std::size_t n_main = parts[main].indices.size(), rest = p.indices.size() - n_main;
       double rest_z = 0.0;
-      const std::size_t rest = p.indices.size() - parts[main].indices.size();
       for (int i : p.indices) rest_z += cloud.points[static_cast<std::size_t>(i)].z();
       for (int i : parts[main].indices) rest_z -= cloud.points[static_cast<std::size_t>(i)].z();
-      if (rest < 10 || std::abs(rest_z / static_cast<double>(rest) - parts[main].z) < 0.5 * tol) continue;
-      patches->push_back(std::move(parts[main]));
+      const double apart = rest >= 10 ? std::abs(rest_z / static_cast<double>(rest) - parts[main].z) : 0.0;
+      const bool with_fringe = depth <= 2.0 * max_depth_m && 10 * n_main >= 7 * p.indices.size() && apart >= 0.5 * tol;
+      const bool beside_a_floor = 10 * n_main >= 7 * in_parts && static_cast<int>(n_main) >= config.min_median_tread_points && apart >= tol;
+      if (with_fringe || beside_a_floor) patches->push_back(std::move(parts[main]));
       continue;
     }
     if (p.inclination_rad > 10.0 * kDeg || too_deep) continue;
