@@ -76,6 +76,7 @@ void checkPlan(const Map& map, const Query& q, const PlanResult& r, const Planne
     EXPECT_LT(best, 0.01) << what << " switch at knot " << k << " is " << best << " m off the line";
   }
   EXPECT_EQ(switches + 1, static_cast<int>(r.planes.size())) << what;
+  EXPECT_LT(r.switch_gap_m, 0.01) << what << ": the result reports a jump at a plane switch";
 }
 
 const char* const kScenes[] = {"multilayer", "platform", "building", "planes", "spiral_stairs"};

@@ -288,6 +288,14 @@ PlanResult Planner::plan(const Query& q) const {
         result.equality_error_m = std::max(result.equality_error_m, std::abs(g[static_cast<std::size_t>(r)]));
     result.trajectory = problem.trajectory(outcome.x.data());
     result.check = checkTrajectory(result.trajectory, map_, rl, 50.0);
+    result.switch_gap_m = 0.0;  // the crossing point lifted onto the plane before and after
+    const auto& segs = result.trajectory.segments();
+    for (std::size_t k = 1; k < segs.size(); ++k) {
+      if (segs[k].plane == segs[k - 1].plane) continue;
+      const double t = segs[k].t0;
+      result.switch_gap_m = std::max(result.switch_gap_m,
+                                     (result.trajectory.sample(t - 1e-9).position - result.trajectory.sample(t + 1e-9).position).norm());
+    }
   };
   solve(oc, nullptr);
   // The dynamics rows sit at every dynamics_node_stride-th node; where the trajectory between
@@ -321,6 +329,7 @@ PlanResult Planner::plan(const Query& q) const {
   if (result.check.worstViolation() == 0.0) msg << "every constraint holds at 50 Hz";
   else msg << "worst sampled constraint use " << (1.0 + result.check.worstViolation()) * 100.0 << "% (" << result.check.worstName() << ")";
   msg << repair_note;
+  if (result.switch_gap_m > 0.01) msg << "; a plane switch jumps " << result.switch_gap_m << " m (a seam the map gives no meeting point on)";
   result.status = PlanStatus::kOk;
   result.message = msg.str();
   return result;

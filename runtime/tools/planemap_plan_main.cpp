@@ -182,6 +182,7 @@ int main(int argc, char** argv) {
                         {"planes", r.planes},
                         {"search_length_m", r.search.cost_m},
                         {"equality_error_m", r.equality_error_m},
+                        {"switch_gap_m", r.switch_gap_m},
                         {"worst_constraint_violation", r.check.worstViolation()},
                         {"worst_constraint", r.check.worstName()}};
     std::printf("%s\n", j.dump().c_str());
@@ -198,9 +199,10 @@ int main(int argc, char** argv) {
       for (int p : r.planes) planes += (planes.empty() ? "" : " -> ") + std::to_string(p);
       std::printf("planes: %s\n", planes.c_str());
       std::printf("constraints at 50 Hz: speed %.1f%%, coupling %.1f%%, acceleration %.1f%%, stair heading %.1f%%, "
-                  "clearance %.1f%% of d_s (at %.2f s); plane-end error %.2g m\n",
+                  "clearance %.1f%% of d_s (at %.2f s); plane-end error %.2g m; switch gap %.2g m\n",
                   100 * r.check.max_speed_ratio, 100 * r.check.max_coupling_ratio, 100 * r.check.max_accel_ratio,
-                  100 * r.check.max_stair_ratio, 100 * r.check.min_esdf_ratio, r.check.min_esdf_time_s, r.equality_error_m);
+                  100 * r.check.max_stair_ratio, 100 * r.check.min_esdf_ratio, r.check.min_esdf_time_s, r.equality_error_m,
+                  r.switch_gap_m);
     }
   }
   if (!ok) return 2;

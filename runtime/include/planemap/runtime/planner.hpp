@@ -51,6 +51,7 @@ struct PlanResult {
   int variables = 0;            ///< NLP size
   int constraints = 0;
   double equality_error_m = 0.0;  ///< largest plane-end / knot position error [m]
+  double switch_gap_m = 0.0;      ///< largest jump of the position at a plane switch [m]
   TrajectoryCheck check;          ///< constraints sampled at 50 Hz
   double length_m = 0.0;
   double duration_s = 0.0;
