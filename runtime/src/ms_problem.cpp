@@ -165,6 +165,14 @@ void MsProblem::buildHessianStructure() {
   }
 }
 
+void MsProblem::etaRange(int sw, double* lo, double* hi) const {
+  const std::size_t w = static_cast<std::size_t>(sw);
+  const Connection& c = map_.connections.at(static_cast<std::size_t>(spec_.connections.at(w)));
+  switchGate(map_.planes.at(static_cast<std::size_t>(spec_.planes.at(w))).world_from_plane,
+             map_.planes.at(static_cast<std::size_t>(spec_.planes.at(w + 1))).world_from_plane, c.endpoint0, c.endpoint1,
+             config_.max_switch_gap_m, lo, hi);
+}
+
 void MsProblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
   std::fill(xl, xl + num_vars_, -kInf);
   std::fill(xu, xu + num_vars_, kInf);
@@ -185,10 +193,7 @@ void MsProblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
   }
   // The crossing points stay where the two planes meet (a seam's planes part towards its ends).
   for (std::size_t sw = 0; sw + 1 < spec_.planes.size(); ++sw) {
-    const Connection& c = map_.connections.at(static_cast<std::size_t>(spec_.connections[sw]));
-    switchGate(map_.planes.at(static_cast<std::size_t>(spec_.planes[sw])).world_from_plane,
-               map_.planes.at(static_cast<std::size_t>(spec_.planes[sw + 1])).world_from_plane, c.endpoint0, c.endpoint1,
-               config_.max_switch_gap_m, &xl[etaVar(static_cast<int>(sw))], &xu[etaVar(static_cast<int>(sw))]);
+    etaRange(static_cast<int>(sw), &xl[etaVar(static_cast<int>(sw))], &xu[etaVar(static_cast<int>(sw))]);
   }
   const double in = 1.0 - config_.constraint_margin;
   for (std::size_t r = 0; r < rows_.size(); ++r) {

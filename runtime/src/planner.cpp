@@ -5,7 +5,6 @@
 #include <sstream>
 
 #include "ipopt_solve.hpp"
-#include "planemap/common/geometry.hpp"
 #include "planemap/runtime/ms_problem.hpp"
 #include "planemap/runtime/speed_limit.hpp"
 
@@ -122,7 +121,11 @@ std::vector<double> initialGuess(const MsProblem& problem, const std::vector<Kno
     }
   }
   x0[static_cast<std::size_t>(problem.knotVar(0, 1))] = spec.start_omega;
-  for (std::size_t sw = 0; sw < eta0.size(); ++sw) x0[static_cast<std::size_t>(problem.etaVar(static_cast<int>(sw)))] = eta0[sw];
+  for (std::size_t sw = 0; sw < eta0.size(); ++sw) {  // the graph's vertex, kept where the planes meet
+    double lo = 0.0, hi = 1.0;
+    problem.etaRange(static_cast<int>(sw), &lo, &hi);
+    x0[static_cast<std::size_t>(problem.etaVar(static_cast<int>(sw)))] = std::clamp(eta0[sw], lo, hi);
+  }
 
   return x0;
 }
@@ -230,16 +233,12 @@ PlanResult Planner::plan(const Query& q) const {
   MsProblemSpec spec;
   spec.planes = sr.planes;
   std::vector<double> eta0;
-  for (std::size_t sw = 0; sw < sr.vertices.size(); ++sw) {
-    const GraphVertex& gv = map_.vertices[static_cast<std::size_t>(sr.vertices[sw])];
+  for (int v : sr.vertices) {
+    const GraphVertex& gv = map_.vertices[static_cast<std::size_t>(v)];
     const Connection& c = map_.connections[static_cast<std::size_t>(gv.connection)];
     spec.connections.push_back(gv.connection);
     const Vec3 d = c.endpoint1 - c.endpoint0;
-    double lo = 0.0, hi = 1.0;  // where the two planes meet (MsProblem bounds the crossing there)
-    switchGate(map_.planes[static_cast<std::size_t>(sr.planes[sw])].world_from_plane,
-               map_.planes[static_cast<std::size_t>(sr.planes[sw + 1])].world_from_plane, c.endpoint0, c.endpoint1,
-               config_.optimizer.max_switch_gap_m, &lo, &hi);
-    eta0.push_back(std::clamp((gv.position - c.endpoint0).dot(d) / std::max(1e-12, d.squaredNorm()), lo, hi));
+    eta0.push_back(std::clamp((gv.position - c.endpoint0).dot(d) / std::max(1e-12, d.squaredNorm()), 0.0, 1.0));
   }
   std::vector<Polyline> lines(parts);
   {

@@ -66,6 +66,9 @@ class MsProblem {
   /// First of the two position variables of knot k, or -1 if the knot's position is not free.
   int positionVar(int knot) const { return knot_pos_var_[static_cast<std::size_t>(knot)]; }
   int etaVar(int sw) const { return eta_base_ + sw; }
+  /// The range of switch sw's crossing variable: where the two planes meet on its connection
+  /// line (all of a crease; a stretch of a seam), within [0, 1].
+  void etaRange(int sw, double* lo, double* hi) const;
   int numKnots() const { return num_knots_; }
   /// Position of the end of segment k in its plane's frame, for the given x.
   Vec2 segmentEnd(const double* x, int segment) const;
