@@ -103,15 +103,20 @@ TEST(CompilerScene, SpiralStairsSeeds2And7And9EveryFlightFound) {
   }
 }
 
+/// Every criterion against the scene's ground truth, at 400 points/m^2 and the given seed.
+void expectMatchesTruth(const std::string& scene, std::uint64_t seed) {
+  const Compiled c = compileScene(scene, 400, seed);
+  const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map);
+  std::printf("%s", cmp.report.c_str());
+  for (const std::string& f : cmp.failures) ADD_FAILURE() << scene << " seed " << seed << ": " << f;
+}
+
 // Building sampled with seed 5: the middle strip that region growing keeps of one tread of
 // flight0b (0.13 m deep) fits a 10.2 deg tilt out of 1 cm noise and was not taken as a tread,
 // which cut the flight's chain below its top two treads (flight0b 20 % short, not joined to
 // floor1). Every criterion holds.
 TEST(CompilerScene, BuildingSeed5MatchesGroundTruth) {
-  const Compiled c = compileScene("building", 400, 5);
-  const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map);
-  std::printf("%s", cmp.report.c_str());
-  for (const std::string& f : cmp.failures) ADD_FAILURE() << f;
+  expectMatchesTruth("building", 5);
 }
 
 // Planes sampled with seed 6 (2 cm noise): a few points of the floor at each flight's foot and
@@ -120,10 +125,7 @@ TEST(CompilerScene, BuildingSeed5MatchesGroundTruth) {
 // piece of the ground fitted at 4 deg was left as an extra ramp beside the ground (its tilted
 // plane misses the ground's centroid). Every criterion holds.
 TEST(CompilerScene, PlanesSeed6MatchesGroundTruth) {
-  const Compiled c = compileScene("planes", 400, 6);
-  const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map);
-  std::printf("%s", cmp.report.c_str());
-  for (const std::string& f : cmp.failures) ADD_FAILURE() << f;
+  expectMatchesTruth("planes", 6);
 }
 
 // At sampling seed 4, `planes` had an extra 2 m^2 "stair" of 9 deg on the ground: noise on the
@@ -132,10 +134,7 @@ TEST(CompilerScene, PlanesSeed6MatchesGroundTruth) {
 // top as its top tread: 21 % too much Safe area and its top line 15 cm off (the piece tilted
 // the flight's fit by 0.7 deg). Every criterion holds.
 TEST(CompilerScene, PlanesSeed4MatchesGroundTruth) {
-  const Compiled c = compileScene("planes", 400, 4);
-  const testing::TruthComparison cmp = testing::compareToTruth(c.scene, c.truth, c.map);
-  std::printf("%s", cmp.report.c_str());
-  for (const std::string& f : cmp.failures) ADD_FAILURE() << f;
+  expectMatchesTruth("planes", 4);
 }
 
 // The same input gives the same map, dataset by dataset and byte for byte.
