@@ -318,6 +318,15 @@ TEST(SpeedLimit, HalfEllipsesAndDerivative) {
     speedLimit(l, 0.4, h, &d);
     EXPECT_NEAR(d, (speedLimit(l, 0.4, h + 1e-7) - speedLimit(l, 0.4, h - 1e-7)) / 2e-7, 1e-5) << h;
   }
+  // The second derivative against differences of the first, away from cos = 0 where r jumps.
+  for (double h = -3.05; h < 3.1; h += 0.1) {
+    if (std::abs(std::cos(h)) < 1e-3) continue;
+    double d2, dp, dm;
+    speedLimit(l, 0.4, h, nullptr, &d2);
+    speedLimit(l, 0.4, h + 1e-6, &dp);
+    speedLimit(l, 0.4, h - 1e-6, &dm);
+    EXPECT_NEAR(d2, (dp - dm) / 2e-6, 1e-5) << h;
+  }
 }
 
 }  // namespace

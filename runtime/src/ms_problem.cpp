@@ -156,8 +156,9 @@ MsProblem::MsProblem(const Map& map, MsProblemSpec spec, const RobotLimits& limi
 void MsProblem::buildHessianStructure() {
   for (Segment& s : segments_) {
     s.hess_begin = static_cast<int>(hess_rows_.size());
-    const std::size_t n = s.local.size();
-    for (std::size_t a = 0; a < n; ++a)
+    // Only the 13 dynamics variables: the start and end positions enter every row linearly
+    // with a constant gradient (see hessianValues), so their rows and columns are zero.
+    for (std::size_t a = 0; a < 13; ++a)
       for (std::size_t b = 0; b <= a; ++b) {
         hess_rows_.push_back(std::max(s.local[a], s.local[b]));
         hess_cols_.push_back(std::min(s.local[a], s.local[b]));
@@ -395,12 +396,73 @@ void MsProblem::hessianStructure(int* rows, int* cols) const {
   std::copy(hess_cols_.begin(), hess_cols_.end(), cols);
 }
 
+void MsProblem::nodeCurvatures(const double* x, int k, const double* lambda, const std::vector<Vec2>& frozen,
+                               const std::vector<NodeEval>& nodes,
+                               std::vector<Eigen::Matrix2d, Eigen::aligned_allocator<Eigen::Matrix2d>>* out) const {
+  const Segment& s = segments_[static_cast<std::size_t>(k)];
+  const int N = config_.simpson_intervals;
+  const double h = x[durationVar(k)] / (3.0 * N);
+  out->assign(nodes.size(), Eigen::Matrix2d::Zero());
+  // κ_j: what the Lagrangian's shooting and ESDF rows weigh node j's integrand q_j with (the
+  // integral to node i is h Σ_{j ≤ i} w_j q_j with Simpson's weights 1, 4, 2, ..., 4, 1).
+  std::vector<Vec2> kappa(nodes.size(), Vec2::Zero());
+  auto weight = [](int j, int i) { return j == 0 || j == i ? 1.0 : (j % 2 ? 4.0 : 2.0); };
+  const double sin_s = std::sin(limits_.stair_heading_max_rad), sin_s2 = sin_s * sin_s;
+  for (int r = s.row_begin; r < s.row_end; ++r) {
+    const Row& row = rows_[static_cast<std::size_t>(r)];
+    const double lam = lambda[r];
+    const int i = row.node;
+    const NodeEval& n = nodes[static_cast<std::size_t>(i)];
+    const double phi = n.theta - s.yaw_offset;
+    switch (row.kind) {
+      case RowKind::kShooting:
+        for (int j = 0; j <= N; ++j) kappa[static_cast<std::size_t>(j)][row.variant] -= lam * h * weight(j, N);
+        break;
+      case RowKind::kEsdf: {
+        if (i == 0) break;  // the integral to node 0 is zero
+        const Vec2 c = (lam * h / limits_.safety_distance_m) * frozen[static_cast<std::size_t>(r)];
+        for (int j = 0; j <= i; ++j) kappa[static_cast<std::size_t>(j)] += weight(j, i) * c;
+        break;
+      }
+      case RowKind::kCoupling: {
+        // ±ω/ω_M ± v/V(ψ): linear in ω; in (θ, v) the second derivatives of v/V(ψ), ψ = φ
+        // forward and φ + π backward.
+        const bool forward = row.variant < 2;
+        double dV = 0.0, d2V = 0.0;
+        const double V = speedLimit(limits_, s.inclination, forward ? phi : phi + M_PI, &dV, &d2V);
+        const double inv1 = -dV / (V * V), inv2 = -d2V / (V * V) + 2.0 * dV * dV / (V * V * V);
+        const double sl = forward ? lam : -lam;
+        Eigen::Matrix2d& C = (*out)[static_cast<std::size_t>(i)];
+        C(0, 0) += sl * n.v * inv2;
+        C(0, 1) += sl * inv1;
+        C(1, 0) += sl * inv1;
+        break;
+      }
+      case RowKind::kStair:
+        (*out)[static_cast<std::size_t>(i)](0, 0) += lam * 2.0 * std::cos(2.0 * phi) / sin_s2;
+        break;
+      case RowKind::kAccel:
+      case RowKind::kArcLength: break;  // linear in the data
+    }
+  }
+  // q = v (cos φ, sin φ): ∂²q_x/∂(θ, v)² = [[−v cos, −sin], [−sin, 0]], ∂²q_y = [[−v sin, cos], [cos, 0]].
+  for (std::size_t j = 0; j < nodes.size(); ++j) {
+    const double phi = nodes[j].theta - s.yaw_offset, c = std::cos(phi), sn = std::sin(phi), v = nodes[j].v;
+    Eigen::Matrix2d& C = (*out)[j];
+    C(0, 0) += -v * (kappa[j].x() * c + kappa[j].y() * sn);
+    const double cross = -kappa[j].x() * sn + kappa[j].y() * c;
+    C(0, 1) += cross;
+    C(1, 0) += cross;
+  }
+}
+
 void MsProblem::hessianValues(const double* x, double sigma, const double* lambda, double* values) const {
   std::vector<double> xs(x, x + num_vars_);
   std::vector<NodeEval> nodes;
   double plus[32], minus[32];
-  Eigen::MatrixXd H;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;  // reused: no allocation per segment
+  using Mat13 = Eigen::Matrix<double, 13, 13>;
+  Mat13 H;
+  Eigen::SelfAdjointEigenSolver<Mat13> eig;
   // The ESDF's own gradient is held at its value at x: the bilinear field is piecewise, its
   // curvature jumps between cells, and a difference across a cell edge would be meaningless.
   // Those rows contribute ∇E · ∇²P (the curvature of the integrated position) and nothing else.
@@ -416,29 +478,46 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
                    &frozen[static_cast<std::size_t>(r)]);
     }
   }
+  std::vector<Eigen::Matrix2d, Eigen::aligned_allocator<Eigen::Matrix2d>> curvature;
+  const QuinticHermite& qh = QuinticHermite::get();
   for (int k = 0; k < numSegments(); ++k) {
     const Segment& s = segments_[static_cast<std::size_t>(k)];
-    const int n = static_cast<int>(s.local.size());
-    H.setZero(n, n);
-    // Forward differences (14 gradient evaluations) by default; central ones (26) on request.
-    // Only the 13 dynamics variables are perturbed: the segment's start and end positions (free
-    // knots, crossing points) enter every row linearly with a constant gradient (the shooting
-    // rows as ± A, the ESDF rows through the frozen field gradient), so their rows and columns
-    // of the block are zero.
+    H.setZero();
+    // For a fixed duration every node quantity is linear in the segment's Hermite data, so the
+    // data-data block is exact from the chain rule: Σ over nodes Jᵀ C J with J the gradients
+    // of (θ, v) at the node and C the Lagrangian's curvature in them (nodeCurvatures), plus the
+    // jerk objective's quadratic form. Only the duration's row and column are differenced
+    // (two gradient evaluations, three with central differences). The segment's start and end
+    // positions (free knots, crossing points) enter every row linearly with a constant
+    // gradient (the shooting rows as ± A, the ESDF rows through the frozen field gradient), so
+    // their rows and columns are zero and the block is the 13 dynamics variables'.
     const bool central = config_.central_differences;
-    if (!central) segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, &nodes, minus);
-    for (int j = 0; j < 13; ++j) {
-      const std::size_t gj = static_cast<std::size_t>(s.local[static_cast<std::size_t>(j)]);
-      const double h = (central ? 1e-5 : 1e-6) * std::max(1.0, std::abs(x[gj]));
-      xs[gj] = x[gj] + h;
-      segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, &nodes, plus);
-      if (central) {
-        xs[gj] = x[gj] - h;
-        segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, &nodes, minus);
-      }
-      xs[gj] = x[gj];
-      for (int i = 0; i < n; ++i) H(i, j) = (plus[i] - minus[i]) / (central ? 2.0 * h : h);
+    const std::size_t gT = static_cast<std::size_t>(s.local[kT]);
+    const double hT = (central ? 1e-5 : 1e-6) * std::max(1.0, std::abs(x[gT]));
+    xs[gT] = x[gT] + hT;
+    segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, &nodes, plus);
+    xs[gT] = central ? x[gT] - hT : x[gT];
+    segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, &nodes, minus);
+    xs[gT] = x[gT];
+    if (central) evalSegment(x, k, &nodes);
+    for (int i = 0; i < 13; ++i) H(i, kT) = H(kT, i) = (plus[i] - minus[i]) / (central ? 2.0 * hT : hT);
+    nodeCurvatures(x, k, lambda, frozen, nodes, &curvature);
+    Eigen::Matrix<double, 12, 12> dd = Eigen::Matrix<double, 12, 12>::Zero();
+    Eigen::Matrix<double, 12, 2> J;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      J.col(0) = nodes[i].d_theta.head<12>();
+      J.col(1) = nodes[i].d_v.head<12>();
+      dd.noalias() += J * curvature[i] * J.transpose();
     }
+    const double T = x[gT], T5 = std::pow(T, -5.0);
+    const Vec6 diag = scaleDiag(T);
+    for (int ch = 0; ch < 2; ++ch) {
+      const int* idx = ch == 0 ? kTheta : kArc;
+      const double w = sigma * 2.0 * T5 * (ch == 0 ? config_.jerk_weight_yaw : config_.jerk_weight_arc);
+      for (int a = 0; a < 6; ++a)
+        for (int b = 0; b < 6; ++b) dd(idx[a], idx[b]) += w * diag[a] * qh.jerk_Q(a, b) * diag[b];
+    }
+    H.topLeftCorner<12, 12>() = dd;
     H = 0.5 * (H + H.transpose()).eval();
     if (config_.convex_hessian) {
       // Each segment's block with its negative eigenvalues flipped (|λ|, as in saddle-free
@@ -449,7 +528,7 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
       H = eig.eigenvectors() * eig.eigenvalues().cwiseAbs().asDiagonal() * eig.eigenvectors().transpose();
     }
     double* v = values + s.hess_begin;
-    for (int a = 0; a < n; ++a)
+    for (int a = 0; a < 13; ++a)
       for (int b = 0; b <= a; ++b) *v++ = H(a, b);
   }
 }

@@ -67,9 +67,9 @@ const std::vector<Binding>& bindings() {
     PM_REAL("optimizer.tolerance", optimizer.tolerance, 1e-12, 1.0, "Ipopt tol");
     PM_REAL("optimizer.constraint_tolerance", optimizer.constraint_tolerance, 1e-12, 1.0, "Ipopt constr_viol_tol (shooting residuals in m)");
     PM_INT("optimizer.lbfgs_history", optimizer.lbfgs_history, 1, 100, "limited-memory Hessian history");
-    PM_BOOL("optimizer.convex_hessian", optimizer.convex_hessian, "each segment's Hessian block with its negative eigenvalues flipped, so that Ipopt needs no inertia correction; false: the plain differenced Hessian");
-    PM_BOOL("optimizer.central_differences", optimizer.central_differences, "the Hessian by central differences of the analytic gradients (26 gradient evaluations per segment instead of 14); false: forward differences, which took about as many Ipopt iterations on the benchmark queries (22-23 against 20-23)");
-    PM_BOOL("optimizer.exact_hessian", optimizer.exact_hessian, "Newton steps with the Hessian (differences of the analytic gradients); false: limited-memory BFGS");
+    PM_BOOL("optimizer.convex_hessian", optimizer.convex_hessian, "each segment's Hessian block with its negative eigenvalues flipped, so that Ipopt needs no inertia correction; false: the plain Hessian");
+    PM_BOOL("optimizer.central_differences", optimizer.central_differences, "the Hessian's duration rows and columns (the only differenced part) by central differences of the analytic gradients (3 gradient evaluations per segment instead of 2); false: forward differences");
+    PM_BOOL("optimizer.exact_hessian", optimizer.exact_hessian, "Newton steps with the Hessian (analytic in the Hermite data, differenced in the durations); false: limited-memory BFGS");
     PM_BOOL("optimizer.print_ipopt", optimizer.print_ipopt, "print Ipopt's own log");
 #undef PM_REAL
 #undef PM_INT

@@ -53,8 +53,9 @@ class MsProblem {
   void constraints(const double* x, double* g, double* jacobian_values) const;
   void jacobianStructure(int* rows, int* cols) const;
   /// Hessian of the Lagrangian σ f + Σ λ_r g_r, lower triangle, one dense block per segment
-  /// (blocks overlap at shared knots; Ipopt sums duplicate entries). The values are forward
-  /// differences of the analytic gradients, segment by segment (central ones with
+  /// (blocks overlap at shared knots; Ipopt sums duplicate entries). Analytic in the Hermite
+  /// data (the node quantities are linear in them for a fixed duration); the duration's row
+  /// and column are forward differences of the analytic gradients (central ones with
   /// optimizer.central_differences).
   int numHessianNonzeros() const { return static_cast<int>(hess_rows_.size()); }
   void hessianStructure(int* rows, int* cols) const;
@@ -115,6 +116,11 @@ class MsProblem {
                double* grad, const Vec2* frozen_esdf_gradient) const;
   /// Segment k's share of the objective and its gradient over the 13 dynamics variables.
   double segmentObjective(const double* x, int k, double* grad13) const;
+  /// The Lagrangian's second derivatives in (θ, v) at each node of segment k (the node
+  /// quantities it is nonlinear in for a fixed duration), for the nodes from evalSegment.
+  void nodeCurvatures(const double* x, int k, const double* lambda, const std::vector<Vec2>& frozen_esdf_gradients,
+                      const std::vector<NodeEval>& nodes,
+                      std::vector<Eigen::Matrix2d, Eigen::aligned_allocator<Eigen::Matrix2d>>* out) const;
   /// σ ∇f + Σ λ_r ∇g_r over segment k's local variables.
   void segmentLagrangianGradient(const double* x, int k, double sigma, const double* lambda,
                                  const std::vector<Vec2>* frozen_esdf_gradients, std::vector<NodeEval>* nodes,

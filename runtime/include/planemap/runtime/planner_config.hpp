@@ -49,9 +49,9 @@ struct OptimizerConfig {
   double tolerance = 1e-5;              ///< Ipopt's tol
   double constraint_tolerance = 1e-5;   ///< Ipopt's constr_viol_tol [m, normalised constraints]
   bool convex_hessian = true;           ///< each segment's Hessian block with its negative eigenvalues flipped (positive semidefinite)
-  bool central_differences = false;     ///< Hessian by central differences of the analytic gradients (26 gradient evaluations per segment); false: forward (14)
-  bool exact_hessian = true;            ///< Newton steps with the Hessian (differences of the analytic
-                                        ///< gradients); false: Ipopt's limited-memory approximation
+  bool central_differences = false;     ///< the Hessian's duration rows and columns by central differences (3 gradient evaluations per segment); false: forward (2)
+  bool exact_hessian = true;            ///< Newton steps with the Hessian (analytic in the Hermite data,
+                                        ///< differenced in the durations); false: Ipopt's limited-memory approximation
   int lbfgs_history = 6;                ///< limited-memory Hessian history
   bool print_ipopt = false;             ///< Ipopt's own log on stdout
 };
