@@ -138,6 +138,12 @@ IpoptOutcome solveWithIpopt(const MsProblem& problem, const std::vector<double>&
   app->Options()->SetNumericValue("acceptable_obj_change_tol", config.stall_objective_change);
   app->Options()->SetIntegerValue("acceptable_iter", config.stall_iterations);
   app->Options()->SetIntegerValue("max_iter", config.max_iterations);
+  // MUMPS factorises the KKT matrix once per iteration and solves with it two or three times
+  // (the adaptive barrier's affine and centring steps); on these small, well-scaled systems
+  // its own scaling pass and Ipopt's iterative-refinement solve cost 26 % of all instructions
+  // (callgrind on multilayer low_to_high: 1.49 G -> 1.11 G) and change no iterate that matters.
+  app->Options()->SetIntegerValue("mumps_scaling", 0);
+  app->Options()->SetIntegerValue("min_refinement_steps", 0);
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.message = "Ipopt did not initialise";
     return out;
