@@ -45,7 +45,8 @@ class MsTnlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
-    problem_.constraints(x, g, nullptr);
+    evalConstraints(x);
+    std::copy(g_.begin(), g_.end(), g);
     return true;
   }
   bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* rows, Index* cols, Number* values) override {
@@ -53,7 +54,8 @@ class MsTnlp : public Ipopt::TNLP {
       problem_.jacobianStructure(rows, cols);
       return true;
     }
-    problem_.constraints(x, nullptr, values);
+    evalConstraints(x);
+    std::copy(jac_.begin(), jac_.end(), values);
     return true;
   }
   bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool, Index, Index* rows,
@@ -82,6 +84,17 @@ class MsTnlp : public Ipopt::TNLP {
     objective_ = obj;
   }
 
+  /// The constraint values and Jacobian at x, computed together (every row's gradient comes
+  /// with its value) and kept until Ipopt asks at another point: it asks for both at each.
+  void evalConstraints(const Number* x) {
+    const std::size_t n = static_cast<std::size_t>(problem_.numVariables());
+    if (!at_x_.empty() && std::equal(x, x + n, at_x_.begin())) return;
+    at_x_.assign(x, x + n);
+    g_.resize(static_cast<std::size_t>(problem_.numConstraints()));
+    jac_.resize(static_cast<std::size_t>(problem_.numJacobianNonzeros()));
+    problem_.constraints(x, g_.data(), jac_.data());
+  }
+
   const MsProblem& problem_;
   const std::vector<double>& x0_;
   std::chrono::steady_clock::time_point deadline_;
@@ -91,6 +104,7 @@ class MsTnlp : public Ipopt::TNLP {
   int iterations_ = 0;
   double last_inf_pr_ = 0.0;
   bool timed_out_ = false;
+  std::vector<double> at_x_, g_, jac_;  // evalConstraints' point and results
 };
 
 std::mutex& ipoptMutex() {

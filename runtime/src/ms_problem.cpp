@@ -507,7 +507,8 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       J.col(0) = nodes[i].d_theta.head<12>();
       J.col(1) = nodes[i].d_v.head<12>();
-      dd.noalias() += J * curvature[i] * J.transpose();
+      const Eigen::Matrix<double, 12, 2> JC = J * curvature[i];
+      dd.noalias() += JC.lazyProduct(J.transpose());  // coefficient-wise: GEMM is slower at this size
     }
     const double T = x[gT], T5 = std::pow(T, -5.0);
     const Vec6 diag = scaleDiag(T);
@@ -525,7 +526,8 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
       // (one factorisation per iteration, no heavy damping of the step). Clipping them to 0
       // instead stalls the spiral queries at the iteration limit.
       eig.compute(H);
-      H = eig.eigenvectors() * eig.eigenvalues().cwiseAbs().asDiagonal() * eig.eigenvectors().transpose();
+      const Mat13 VL = eig.eigenvectors() * eig.eigenvalues().cwiseAbs().asDiagonal();
+      H = VL.lazyProduct(eig.eigenvectors().transpose());
     }
     double* v = values + s.hess_begin;
     for (int a = 0; a < 13; ++a)
