@@ -5,21 +5,17 @@
 #include <pcl/point_types.h>
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 
 #include "planemap/compiler/cloud_io.hpp"
+#include "shared_data.hpp"
 #include "test_support.hpp"
 
 namespace planemap::compiler {
 namespace {
 
-namespace fs = std::filesystem;
 
-std::string dataFile(const std::string& name) { return std::string(PLANEMAP_SHARED_DATA_DIR) + "/" + name; }
-#define REQUIRE_SHARED_DATA(name)                                                                          \
-  if (!fs::exists(dataFile(name))) GTEST_SKIP() << "skipped: " << dataFile(name)                           \
-                                                << " is absent (../shared/data sits beside the clone in CI)"
+using testing::dataFile;
 
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 

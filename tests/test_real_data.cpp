@@ -6,15 +6,15 @@
 #include <algorithm>
 #include <cstdio>
 #include <set>
-#include <filesystem>
 
 #include "graph_reach.hpp"
 #include "planemap/compiler/pipeline.hpp"
+#include "shared_data.hpp"
 
 namespace planemap::compiler {
 namespace {
 
-std::string dataFile(const std::string& name) { return std::string(PLANEMAP_SHARED_DATA_DIR) + "/" + name; }
+using testing::dataFile;
 
 Map compile(const std::string& name) {
   Map map;
@@ -29,9 +29,6 @@ Map compile(const std::string& name) {
   return map;
 }
 
-#define REQUIRE_SHARED_DATA(name)                                                                          \
-  if (!std::filesystem::exists(dataFile(name))) GTEST_SKIP() << "skipped: " << dataFile(name)              \
-                                                << " is absent (../shared/data sits beside the clone in CI)"
 
 std::vector<int> neighbours(const Map& map, int plane) {
   std::vector<int> out;

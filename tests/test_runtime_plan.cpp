@@ -5,13 +5,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <set>
 #include <thread>
 
 #include "compiled_scene.hpp"
 #include "planemap/common/geometry.hpp"
 #include "planemap/compiler/pipeline.hpp"
+#include "shared_data.hpp"
 #include "planemap/runtime/planner.hpp"
 
 namespace planemap::runtime {
@@ -193,8 +193,8 @@ TEST(RuntimePlan, OneMapSharedByThreads) {
 // only through a parapet gap narrower than the robot's clearance: the way up is the inner
 // lane, a tight helix whose pieces are steeper and trimmed (compiler, terrace stage).
 TEST(RuntimePlanRealData, SpiralRampsFromTheYardOntoTheTopLevel) {
-  const std::string file = std::string(PLANEMAP_SHARED_DATA_DIR) + "/spiral_ramps.pcd";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << "skipped: " << file << " is absent (../shared/data sits beside the clone in CI)";
+  REQUIRE_SHARED_DATA("spiral_ramps.pcd");
+  const std::string file = testing::dataFile("spiral_ramps.pcd");
   Map map;
   compiler::CompileReport report;
   const Status s = compiler::compileFiles({file}, compiler::CompilerConfig{}, &map, &report);
