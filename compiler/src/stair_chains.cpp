@@ -33,6 +33,21 @@ void uniteNeighbours(const std::unordered_map<std::int64_t, std::vector<int>>& c
   }
 }
 
+/// Mean of a tread's points.
+Vec3 treadCentre(const AnalysedCloud& cloud, const Tread& tread) {
+  Vec3 c = Vec3::Zero();
+  for (int i : tread.indices) c += cloud.points[static_cast<std::size_t>(i)].cast<double>();
+  return c / static_cast<double>(tread.indices.size());
+}
+
+/// The median number of points of the treads `slots` (the upper one of an even count).
+std::size_t medianTreadPoints(const std::vector<Tread>& treads, const std::vector<int>& slots) {
+  std::vector<std::size_t> sizes;
+  for (int t : slots) sizes.push_back(treads[static_cast<std::size_t>(t)].indices.size());
+  std::nth_element(sizes.begin(), sizes.begin() + static_cast<long>(sizes.size() / 2), sizes.end());
+  return sizes[sizes.size() / 2];
+}
+
 /// The normal of the plane through the centres of a flight's treads: their heights against
 /// their positions along the ascent, one point per tread (the plane through the middle of every
 /// riser). The orthogonal fit of all the points reads the treads' horizontal spread as noise
@@ -45,9 +60,7 @@ Vec3 normalThroughTreadCentres(const AnalysedCloud& cloud, const PlaneCandidate&
   const Vec3 run = (ascent - up * ascent.z()).normalized();  // horizontal ascent direction
   double su = 0, sz = 0, suu = 0, suz = 0;
   for (int t : slots) {
-    Vec3 c = Vec3::Zero();
-    for (int i : treads[static_cast<std::size_t>(t)].indices) c += cloud.points[static_cast<std::size_t>(i)].cast<double>();
-    c /= static_cast<double>(treads[static_cast<std::size_t>(t)].indices.size());
+    const Vec3 c = treadCentre(cloud, treads[static_cast<std::size_t>(t)]);
     const double u = run.dot(c);
     su += u, sz += c.z(), suu += u * u, suz += u * c.z();
   }
@@ -68,16 +81,10 @@ std::vector<int> besideTheFlightDropped(const AnalysedCloud& cloud, const std::v
   if (members.size() < 3) return members;
   std::vector<std::size_t> sizes;
   for (int t : members) sizes.push_back(treads[static_cast<std::size_t>(t)].indices.size());
-  std::vector<std::size_t> sorted = sizes;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
-  const std::size_t median = sorted[sorted.size() / 2];
+  const std::size_t median = medianTreadPoints(treads, members);
   auto proper = [&](std::size_t k) { return 4 * sizes[k] >= median; };
   std::vector<Eigen::Vector2d> centres;
-  for (int t : members) {
-    Eigen::Vector2d c = Eigen::Vector2d::Zero();
-    for (int i : treads[static_cast<std::size_t>(t)].indices) c += cloud.points[static_cast<std::size_t>(i)].head<2>().cast<double>();
-    centres.push_back(c / static_cast<double>(treads[static_cast<std::size_t>(t)].indices.size()));
-  }
+  for (int t : members) centres.push_back(treadCentre(cloud, treads[static_cast<std::size_t>(t)]).head<2>());
   // The flight's ascent: the median heading from each tread proper to the next one up (a
   // landing patch at an end, off to the side, turns one of these, not the median); the span
   // of the treads proper is square to it.
@@ -134,10 +141,6 @@ std::vector<int> besideTheFlightDropped(const AnalysedCloud& cloud, const std::v
   }
   return kept;
 }
-
-}  // namespace
-
-namespace {
 
 /// levelPatches with the height tolerance `tol`; a patch up to twice a tread's depth is split
 /// again with half the tolerance while `splits` remain.
@@ -297,10 +300,7 @@ std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const 
     if (distinct_heights(slots) < config.min_treads) continue;
     // Noise on a slab and its underside forms level patches of a dozen points a riser apart;
     // a flight's treads hold many more.
-    std::vector<std::size_t> sizes;
-    for (int t : slots) sizes.push_back(treads[static_cast<std::size_t>(t)].indices.size());
-    std::nth_element(sizes.begin(), sizes.begin() + static_cast<long>(sizes.size() / 2), sizes.end());
-    if (static_cast<int>(sizes[sizes.size() / 2]) < config.min_median_tread_points) continue;
+    if (static_cast<int>(medianTreadPoints(treads, slots)) < config.min_median_tread_points) continue;
     std::sort(stair.indices.begin(), stair.indices.end());
     detail::fitPlane(cloud, &stair);
     stair.kind = PlaneKind::kStair;
