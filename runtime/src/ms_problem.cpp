@@ -371,7 +371,7 @@ void MsProblem::constraints(const double* x, double* g, double* jac) const {
 }
 
 void MsProblem::segmentLagrangianGradient(const double* x, int k, double sigma, const double* lambda,
-                                          const std::vector<Vec2>* frozen, std::vector<NodeEval>* nodes,
+                                          const std::vector<Vec2>* frozen, const std::vector<NodeEval>& nodes,
                                           double* out) const {
   const Segment& s = segments_[static_cast<std::size_t>(k)];
   const int n = static_cast<int>(s.local.size());
@@ -379,14 +379,13 @@ void MsProblem::segmentLagrangianGradient(const double* x, int k, double sigma, 
   double obj_grad[13];
   segmentObjective(x, k, obj_grad);
   for (int i = 0; i < 13; ++i) out[i] = sigma * obj_grad[i];
-  evalSegment(x, k, nodes);
   const Vec2 start = evalPos(s.start, x), end = evalPos(s.end, x);
   double grad[32];
   for (int r = s.row_begin; r < s.row_end; ++r) {
     const Row& row = rows_[static_cast<std::size_t>(r)];
     double value = 0.0;
     const Vec2* fz = frozen && row.kind == RowKind::kEsdf ? &(*frozen)[static_cast<std::size_t>(r)] : nullptr;
-    evalRow(row, (*nodes)[static_cast<std::size_t>(row.node)], start, end, &value, grad, fz);
+    evalRow(row, nodes[static_cast<std::size_t>(row.node)], start, end, &value, grad, fz);
     for (int i = 0; i < row.nlocal; ++i) out[i] += lambda[r] * grad[i];
   }
 }
@@ -458,7 +457,7 @@ void MsProblem::nodeCurvatures(const double* x, int k, const double* lambda, con
 
 void MsProblem::hessianValues(const double* x, double sigma, const double* lambda, double* values) const {
   std::vector<double> xs(x, x + num_vars_);
-  std::vector<NodeEval> nodes;
+  std::vector<NodeEval> nodes, moved;  // segment k's nodes at x, and with its duration moved
   double plus[32], minus[32];
   using Mat13 = Eigen::Matrix<double, 13, 13>;
   Mat13 H;
@@ -467,6 +466,8 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
   // curvature jumps between cells, and a difference across a cell edge would be meaningless.
   // Those rows contribute ∇E · ∇²P (the curvature of the integrated position) and nothing else.
   std::vector<Vec2> frozen(rows_.size(), Vec2::Zero());
+  std::vector<Eigen::Matrix2d, Eigen::aligned_allocator<Eigen::Matrix2d>> curvature;
+  const QuinticHermite& qh = QuinticHermite::get();
   for (int k = 0; k < numSegments(); ++k) {
     const Segment& s = segments_[static_cast<std::size_t>(k)];
     evalSegment(x, k, &nodes);
@@ -477,11 +478,6 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
       esdfBilinear(map_.planes[static_cast<std::size_t>(s.plane)].grid, start + nodes[static_cast<std::size_t>(row.node)].integral,
                    &frozen[static_cast<std::size_t>(r)]);
     }
-  }
-  std::vector<Eigen::Matrix2d, Eigen::aligned_allocator<Eigen::Matrix2d>> curvature;
-  const QuinticHermite& qh = QuinticHermite::get();
-  for (int k = 0; k < numSegments(); ++k) {
-    const Segment& s = segments_[static_cast<std::size_t>(k)];
     H.setZero();
     // For a fixed duration every node quantity is linear in the segment's Hermite data, so the
     // data-data block is exact from the chain rule: Σ over nodes Jᵀ C J with J the gradients
@@ -495,11 +491,16 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
     const std::size_t gT = static_cast<std::size_t>(s.local[kT]);
     const double hT = (central ? 1e-5 : 1e-6) * std::max(1.0, std::abs(x[gT]));
     xs[gT] = x[gT] + hT;
-    segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, &nodes, plus);
-    xs[gT] = central ? x[gT] - hT : x[gT];
-    segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, &nodes, minus);
+    evalSegment(xs.data(), k, &moved);
+    segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, moved, plus);
+    if (central) {
+      xs[gT] = x[gT] - hT;
+      evalSegment(xs.data(), k, &moved);
+      segmentLagrangianGradient(xs.data(), k, sigma, lambda, &frozen, moved, minus);
+    } else {
+      segmentLagrangianGradient(x, k, sigma, lambda, &frozen, nodes, minus);
+    }
     xs[gT] = x[gT];
-    if (central) evalSegment(x, k, &nodes);
     for (int i = 0; i < 13; ++i) H(i, kT) = H(kT, i) = (plus[i] - minus[i]) / (central ? 2.0 * hT : hT);
     nodeCurvatures(x, k, lambda, frozen, nodes, &curvature);
     Eigen::Matrix<double, 12, 12> dd = Eigen::Matrix<double, 12, 12>::Zero();

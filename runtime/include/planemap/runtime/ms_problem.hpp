@@ -121,9 +121,9 @@ class MsProblem {
   void nodeCurvatures(const double* x, int k, const double* lambda, const std::vector<Vec2>& frozen_esdf_gradients,
                       const std::vector<NodeEval>& nodes,
                       std::vector<Eigen::Matrix2d, Eigen::aligned_allocator<Eigen::Matrix2d>>* out) const;
-  /// σ ∇f + Σ λ_r ∇g_r over segment k's local variables.
+  /// σ ∇f + Σ λ_r ∇g_r over segment k's local variables, from its nodes at x (evalSegment).
   void segmentLagrangianGradient(const double* x, int k, double sigma, const double* lambda,
-                                 const std::vector<Vec2>* frozen_esdf_gradients, std::vector<NodeEval>* nodes,
+                                 const std::vector<Vec2>* frozen_esdf_gradients, const std::vector<NodeEval>& nodes,
                                  double* out) const;
 
   const Map& map_;
