@@ -18,12 +18,17 @@ configure_file(src/builtin_scenes.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/builtin_sc
 add_library(planemap_scenes STATIC
   src/scene_yaml.cpp
   src/scene_geometry.cpp
+  src/scene_solids.cpp
+  src/scan_visibility.cpp
   src/scene_sampler.cpp
   src/ground_truth.cpp
   src/scene_output.cpp
+  src/random_cores.cpp
+  src/random_building.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/builtin_scenes.cpp")
 target_include_directories(planemap_scenes PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
-target_link_libraries(planemap_scenes PUBLIC planemap::common PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED)
+target_link_libraries(planemap_scenes PUBLIC planemap::common PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 planemap_set_warnings(planemap_scenes)
 
 add_executable(planemap-scenes src/main.cpp)

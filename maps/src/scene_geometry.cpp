@@ -31,7 +31,7 @@ OrientedBox boxOf(const BoxSpec& bs) {
 
 bool restsOnSlab(const Scene& scene, const Vec3& foot, const Vec3& footprint_mid) {
   for (const SlabSpec& s : scene.slabs) {
-    if (std::abs(s.z_m - foot.z()) < 1e-3 && pointInPolygon(s.polygon, footprint_mid.head<2>())) return true;
+    if (std::abs(s.z_m - foot.z()) < 1e-3 && slabCovers(s, footprint_mid.head<2>())) return true;
   }
   return false;
 }
