@@ -15,6 +15,7 @@ planemap_add_library(compiler SHARED SOURCES
   src/cloud_io.cpp
   src/sha256.cpp
   src/preanalyse.cpp
+  src/gravity.cpp
   src/region_growing.cpp
   src/plane_fit.cpp
   src/classify_planes.cpp

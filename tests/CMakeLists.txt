@@ -32,6 +32,7 @@ if(TARGET planemap_compiler)
   planemap_add_test(test_compiler_scenes SOURCES test_compiler_scenes.cpp scene_truth.cpp test_support.cpp
                     LIBS planemap::compiler planemap_scenes)
   planemap_add_test(test_esdf SOURCES test_esdf.cpp LIBS planemap::compiler)
+  planemap_add_test(test_compiler_gravity SOURCES test_compiler_gravity.cpp LIBS planemap::compiler planemap_scenes)
   planemap_add_test(test_terrace_ramps SOURCES test_terrace_ramps.cpp LIBS planemap::compiler)
   planemap_add_test(test_compiler_config SOURCES test_compiler_config.cpp LIBS planemap::compiler)
   planemap_add_test(test_cloud_io SOURCES test_cloud_io.cpp test_support.cpp LIBS planemap::compiler ${PCL_LIBRARIES})

@@ -158,6 +158,28 @@ TEST_F(MapIoTest, RefusesNonHdf5File) {
   EXPECT_NE(s.message().find("not an HDF5 file"), std::string::npos);
 }
 
+// Format 1.1 records up; a 1.0 file (no /:up) still loads, as z-up.
+TEST_F(MapIoTest, UpRoundTripsAndOlderFilesAreZUp) {
+  Map map = makeTestMap();
+  map.meta.up = Vec3(0.03, -0.02, 1.0).normalized();
+  ASSERT_TRUE(writeMap(map, path_).ok());
+  Map loaded;
+  ASSERT_TRUE(readMap(path_, &loaded).ok());
+  EXPECT_EQ(loaded.meta.up, map.meta.up);
+  const hid_t f = openForEdit();
+  ASSERT_GE(H5Adelete(f, "up"), 0);
+  const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
+  const int version[2] = {1, 0};
+  H5Awrite(a, H5T_NATIVE_INT, version);
+  H5Aclose(a);
+  H5Fclose(f);
+  const Status s = readMap(path_, &loaded);
+  ASSERT_TRUE(s.ok()) << s.toString();
+  EXPECT_EQ(loaded.meta.up, Vec3::UnitZ());
+  map.meta.up = Vec3(0.5, 0.0, 0.5);
+  EXPECT_EQ(writeMap(map, path_).code(), StatusCode::kOutOfRange);  // not a unit vector
+}
+
 TEST_F(MapIoTest, RefusesTruncatedFile) {
   fs::resize_file(path_, fs::file_size(path_) / 2);
   const Status s = load();

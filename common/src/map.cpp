@@ -53,6 +53,9 @@ Status fail(StatusCode code, const std::string& what) { return Status(code, what
 }  // namespace
 
 Status validateMap(const Map& map) {
+  if (!map.meta.up.allFinite() || std::abs(map.meta.up.norm() - 1.0) > 1e-6) {
+    return fail(StatusCode::kOutOfRange, "/:up is not a unit vector");
+  }
   const int num_planes = static_cast<int>(map.planes.size());
   for (int i = 0; i < num_planes; ++i) {
     const Plane& p = map.planes[static_cast<std::size_t>(i)];

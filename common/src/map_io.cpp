@@ -94,6 +94,11 @@ void writeContents(H5::H5File& file, const Map& map, const MapWriteConfig& cfg) 
   }
   writeStringAttr(root, "input_sha256", shas);
   writeStringAttr(root, "config_yaml", map.meta.config_yaml);
+  {
+    const hsize_t three = 3;
+    H5::Attribute a = root.createAttribute("up", H5::PredType::IEEE_F64LE, H5::DataSpace(1, &three));
+    a.write(H5::PredType::NATIVE_DOUBLE, map.meta.up.data());
+  }
 
   H5::Group planes = createGroup(root, "planes");
   writeScalarAttr(planes, "count", H5::PredType::STD_I32LE, static_cast<int>(map.planes.size()));
@@ -246,7 +251,10 @@ void checkEntry(H5::H5File& file, const LayoutEntry& e, const std::string& path,
   }
   if (e.kind == LayoutKind::kAttribute) {
     H5::Group g = file.openGroup(path);
-    if (!g.attrExists(e.name)) failRead(StatusCode::kMissingData, path + ":" + e.name + " is missing");
+    if (!g.attrExists(e.name)) {
+      if (e.optional) return;
+      failRead(StatusCode::kMissingData, path + ":" + e.name + " is missing");
+    }
     H5::Attribute a = g.openAttribute(e.name);
     std::string got;
     if (!dtypeMatches(a.getDataType(), e.dtype, &got)) {
@@ -375,6 +383,9 @@ void readContents(H5::H5File& file, Map* out) {
   map.meta.frame_id = readStringAttr(root, "/", "frame_id");
   map.meta.compiler_version = readStringAttr(root, "/", "compiler_version");
   map.meta.config_yaml = readStringAttr(root, "/", "config_yaml");
+  if (root.attrExists("up")) {  // format 1.1; the layout check has seen its dtype and shape
+    root.openAttribute("up").read(H5::PredType::NATIVE_DOUBLE, map.meta.up.data());
+  }
   {
     std::istringstream shas(readStringAttr(root, "/", "input_sha256"));
     std::string line;

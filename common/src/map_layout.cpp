@@ -92,6 +92,11 @@ Status parseLayout(const std::string& text, std::vector<LayoutEntry>* entries) {
     if (!parseShape(shape, &e)) return bad("bad shape '" + shape + "'");
     e.unit = unit;
     e.frame = frame;
+    std::string extra;
+    if (fields >> extra) {
+      if (extra != "optional") return bad("the seventh column may only be 'optional'");
+      e.optional = true;
+    }
     entries->push_back(e);
   }
   if (entries->empty()) return Status(StatusCode::kBadFormat, "layout has no entries");

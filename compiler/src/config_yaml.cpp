@@ -3,6 +3,8 @@
 // parameters page (docs/parameters.md, checked by a test) all read that table.
 #include "planemap/compiler/config_yaml.hpp"
 
+#include "planemap/compiler/stages.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -49,6 +51,15 @@ std::vector<Binding> bindings() {
   PM_REAL("preanalyse.outlier_stddev", preanalyse.outlier_stddev, 0.1, 100.0, "points beyond mean + this * stddev of neighbour distance are dropped");
   PM_INT("preanalyse.normal_neighbours", preanalyse.normal_neighbours, 3, 200, "neighbours for normal estimation");
   PM_INT("preanalyse.graph_neighbours", preanalyse.graph_neighbours, 3, 200, "k nearest neighbours kept per point, shared by normal estimation and region growing");
+  b.push_back(Binding{{"gravity.up", "string", d.gravity.up, 0, 0,
+                       "up in the cloud's frame: 'auto' estimates it from the level surfaces (floors, ceilings, treads); or 'x,y,z' "
+                       "(planemapc build --up)"},
+                      nullptr, nullptr, [](CompilerConfig& c) { return &c.gravity.up; }});
+  PM_REAL("gravity.search_deg", gravity.search_deg, 1.0, 45.0, "up is looked for among the normals within this of the cloud's z [deg]");
+  PM_REAL("gravity.refine_deg", gravity.refine_deg, 0.05, 20.0, "... and the direction the most of their points share within this is up [deg]");
+  PM_INT("gravity.min_segment_points", gravity.min_segment_points, 3, 100000000, "segments with fewer points do not vote for up");
+  PM_REAL("gravity.min_tilt_deg", gravity.min_tilt_deg, 0.0, 5.0, "an estimated tilt smaller than this is noise: the cloud's z is kept [deg]");
+  PM_REAL("gravity.recentre_beyond_m", gravity.recentre_beyond_m, 0.0, 1e9, "a cloud centred farther than this from the origin is compiled near it, for float precision [m]");
   PM_REAL("segment.smoothness_deg", segment.smoothness_deg, 0.1, 45.0, "region growing: largest normal angle between neighbours [deg]");
   PM_REAL("segment.curvature_threshold", segment.curvature_threshold, 0.0, 1.0, "points above this curvature do not seed growth");
   PM_INT("segment.neighbours", segment.neighbours, 3, 200, "region growing: neighbours per point");
@@ -221,6 +232,10 @@ Status validateConfig(const CompilerConfig& config) {
   }
   if (config.preanalyse.normal_neighbours > config.preanalyse.graph_neighbours) {
     return Status(StatusCode::kInvalidArgument, "config preanalyse.normal_neighbours must not exceed preanalyse.graph_neighbours");
+  }
+  {
+    const Status g = checkGravityConfig(config.gravity);
+    if (!g.ok()) return g;
   }
   if (config.classify.max_traversable_deg >= config.classify.min_vertical_deg) {
     return Status(StatusCode::kInvalidArgument, "config classify.max_traversable_deg must be below classify.min_vertical_deg");

@@ -51,6 +51,19 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
   timer.finish("segment", std::to_string(segments.clusters.size()) + " regions");
 
   timer.start();
+  LevelFrame level;
+  s = levelCloud(config.gravity, segments, &analysed, &level);
+  if (!s.ok()) return s;
+  {
+    std::ostringstream summary;
+    summary.precision(3);
+    summary << "up " << level.up.x() << ", " << level.up.y() << ", " << level.up.z() << " ("
+            << (config.gravity.up != "auto" ? "given" : level.estimated ? "from the level surfaces" : "too few level surfaces: z")
+            << "), " << level.tilt_deg << " deg from z";
+    timer.finish("level", summary.str());
+  }
+
+  timer.start();
   ClassifiedPlanes planes;
   s = classifyPlanes(analysed, segments, config.classify, &planes);
   if (!s.ok()) return s;
@@ -132,6 +145,7 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
                             (gs.connections_without_vertex ? ", " + std::to_string(gs.connections_without_vertex) +
                                                                  " connections without a feasible vertex"
                                                            : ""));
+  mapToCloudFrame(level, &map);
   map.meta.frame_id = config.frame_id;
   map.meta.compiler_version = std::string("planemapc ") + PLANEMAP_VERSION_STRING;
   map.meta.config_yaml = configToYaml(config);

@@ -176,6 +176,8 @@ int main(int argc, char** argv) {
   build->add_option("-o,--output", output, "output map file (.pmap)")->required();
   build->add_option("--config", config_file, "YAML config (see docs/parameters.md)");
   build->add_option("--set", sets, "override one parameter: key=value (repeatable)");
+  std::string up;
+  build->add_option("--up", up, "the cloud's up direction x,y,z (default: estimated from its level surfaces; same as --set gravity.up=x,y,z)");
   build->add_flag("-v,--verbose", verbose, "print the config used");
   build->add_flag("-q,--quiet", quiet, "print nothing on success");
   std::string stats_path;
@@ -290,7 +292,10 @@ int main(int argc, char** argv) {
     std::printf("%s\n", report_out.c_str());
     return 0;
   }
-  if (build->parsed()) return runBuild(inputs, output, config_file, sets, verbose, quiet, stats_path);
+  if (build->parsed()) {
+    if (!up.empty()) sets.push_back("gravity.up=" + up);  // after the file and the --sets: the flag wins
+    return runBuild(inputs, output, config_file, sets, verbose, quiet, stats_path);
+  }
   if (inspect->parsed()) return runInspect(map_path, json);
   if (validate->parsed()) {
     planemap::Map map;

@@ -49,6 +49,10 @@ expect_error "no traversable surface" "no traversable surface" build "$dir/wall.
 expect_error "bad config value" "grid.resolution_m" build "$dir/platform.pcd" -o "$dir/out.pmap" --set grid.resolution_m=-2
 printf 'grid:\n  resolution_mm: 2\n' > "$dir/bad.yaml"
 expect_error "bad config file" "grid.resolution_mm" build "$dir/platform.pcd" -o "$dir/out.pmap" --config "$dir/bad.yaml"
+expect_error "malformed --up" "gravity.up" build "$dir/platform.pcd" -o "$dir/out.pmap" --up 0,0
+expect_error "implausible --up" "60 deg" build "$dir/platform.pcd" -o "$dir/out.pmap" --up 1,0,0
+"$bin" build "$dir/platform.pcd" -o "$dir/u.pmap" --up 0,0,1 > "$dir/up.log"
+check "--up is used and said" 'grep -q "^level .*(given)" "$dir/up.log"'
 expect_error "output folder missing" "does not exist" build "$dir/platform.pcd" -o "$dir/no/dir/out.pmap"
 printf 'not a map' > "$dir/junk.pmap"
 err=$("$bin" validate "$dir/junk.pmap" 2>&1); rc=$?

@@ -96,6 +96,10 @@ struct MapMetadata {
   std::string compiler_version;
   std::vector<std::string> input_sha256;  ///< hex SHA-256 of every input cloud, in input order
   std::string config_yaml;                ///< the full compiler config used
+  /// Up (against gravity) in the world frame, a unit vector: the direction the compiler
+  /// measured every plane's inclination from. A scan need not be levelled: the map keeps its
+  /// frame and records how it is tilted. Files before format 1.1 have none: world z.
+  Vec3 up = Vec3::UnitZ();
 };
 
 struct Map {

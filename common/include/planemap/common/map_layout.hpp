@@ -9,7 +9,7 @@
 namespace planemap {
 
 constexpr int kFormatVersionMajor = 1;
-constexpr int kFormatVersionMinor = 0;
+constexpr int kFormatVersionMinor = 1;
 constexpr const char* kFormatTag = "planemap";
 
 enum class LayoutKind { kAttribute, kGroup, kDataset };
@@ -24,6 +24,7 @@ struct LayoutEntry {
   std::vector<std::string> shape;     ///< dimension tokens: integers or symbols
   std::string unit;
   std::string frame;
+  bool optional = false;  ///< may be absent (added by a minor version; a seventh column "optional")
   int line = 0;  ///< line in the layout file, for messages
 };
 

@@ -19,6 +19,16 @@ struct PreanalyseConfig {
   int graph_neighbours = 20;         ///< k nearest kept per point for normals and region growing
 };
 
+/// Which way is up (the cloud's frame need not be levelled).
+struct GravityConfig {
+  std::string up = "auto";           ///< "auto": estimated from the level surfaces; or the cloud's up as "x,y,z"
+  double search_deg = 15.0;          ///< the estimate looks for level surfaces within this of the cloud's z [deg]
+  double refine_deg = 1.0;           ///< ... and takes the direction most of their points share within this [deg]
+  int min_segment_points = 200;      ///< segments with fewer points do not vote
+  double min_tilt_deg = 0.02;        ///< a smaller tilt is below the estimate's accuracy: the cloud's z is kept [deg]
+  double recentre_beyond_m = 1000.0; ///< a cloud whose centre lies farther than this from the origin is compiled near it [m]
+};
+
 struct SegmentConfig {
   double smoothness_deg = 6.0;       ///< region growing: max normal angle between neighbours [deg]
   double curvature_threshold = 0.05; ///< points above this curvature do not seed growth
@@ -106,6 +116,7 @@ struct CompilerConfig {
   std::string frame_id = "map";
   RobotConfig robot;
   PreanalyseConfig preanalyse;
+  GravityConfig gravity;
   SegmentConfig segment;
   ClassifyConfig classify;
   TerraceConfig terraces;

@@ -13,6 +13,21 @@ namespace planemap::compiler {
 /// Voxel downsampling, statistical outlier removal and normals (PCL).
 Status preanalyse(const PointCloud& in, const PreanalyseConfig& config, AnalysedCloud* out);
 
+/// The levelled frame the pipeline compiles in: z against gravity, near the origin.
+struct LevelFrame {
+  Vec3 up = Vec3::UnitZ();                            ///< up in the cloud's frame
+  Isometry3 cloud_from_level = Isometry3::Identity();
+  double tilt_deg = 0.0;                              ///< up's angle from the cloud's z [deg]
+  bool estimated = false;                             ///< from the cloud (else given, or too few level surfaces)
+};
+/// gravity.up is "auto" or a direction within 60 deg of the cloud's z.
+Status checkGravityConfig(const GravityConfig& config);
+/// Estimates up from the planes of the large level segments (or takes the configured one) and
+/// rotates the cloud's points and normals into the levelled frame.
+Status levelCloud(const GravityConfig& config, const Segments& segments, AnalysedCloud* cloud, LevelFrame* frame);
+/// Moves a map compiled in the levelled frame back into the cloud's frame and records up.
+void mapToCloudFrame(const LevelFrame& frame, Map* map);
+
 /// Region growing on normals (PCL RegionGrowing).
 Status segmentRegions(const AnalysedCloud& cloud, const SegmentConfig& config, Segments* out);
 
