@@ -1,8 +1,9 @@
 # planemap::runtime — what runs on the robot: locate, search, the Ipopt trajectory
 # optimisation and the sampler. It links planemap::common and Ipopt and nothing heavier:
-# never PCL, CGAL or OpenCV (a test checks its link line).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# never PCL, CGAL or OpenCV (a test checks its link line). Ipopt is the vendored 3.14
+# (runtime/third_party/ipopt, cmake/PlanemapIpopt.cmake), a static library linked in
+# privately with its symbols kept inside, so the installed package ships no other library.
+include(${PROJECT_SOURCE_DIR}/cmake/PlanemapIpopt.cmake)
 
 planemap_add_library(runtime SHARED SOURCES
   src/plan_status.cpp
@@ -16,7 +17,8 @@ planemap_add_library(runtime SHARED SOURCES
   src/ms_problem.cpp
   src/ipopt_solve.cpp
   src/planner.cpp)
-target_link_libraries(planemap_runtime PUBLIC planemap::common PRIVATE PkgConfig::IPOPT)
+target_link_libraries(planemap_runtime PUBLIC planemap::common PRIVATE planemap_ipopt)
+target_link_options(planemap_runtime PRIVATE "LINKER:--exclude-libs,libipopt.a")
 
 # planemap-plan: the CLI. yaml-cpp, CLI11 and nlohmann-json are its own dependencies, not the
 # library's.

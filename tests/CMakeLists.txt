@@ -64,6 +64,8 @@ if(TARGET planemap_runtime)
            COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_runtime_links.sh" $<TARGET_FILE:runtime_link_probe>)
   add_test(NAME runtime_library_links_no_compiler_libraries
            COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_runtime_links.sh" $<TARGET_FILE:planemap_runtime>)
+  add_test(NAME runtime_uses_vendored_ipopt
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_vendored_ipopt.sh" $<TARGET_FILE:planemap_runtime>)
   add_test(NAME planemap_plan_links_no_compiler_libraries
            COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_runtime_links.sh" $<TARGET_FILE:planemap-plan>)
   if(TARGET planemap_compiler)

@@ -7,6 +7,10 @@
 #include <IpIpoptCalculatedQuantities.hpp>
 #include <IpIpoptData.hpp>
 #include <IpTNLP.hpp>
+#include <IpoptConfig.h>
+
+// The vendored Ipopt (runtime/third_party/ipopt), never Debian's 3.11 in /usr/include/coin.
+static_assert(IPOPT_VERSION_MAJOR == 3 && IPOPT_VERSION_MINOR == 14, "planemap builds against the vendored Ipopt 3.14");
 
 namespace planemap::runtime {
 namespace {
