@@ -15,6 +15,8 @@ planemap_add_library(runtime SHARED SOURCES
   src/trajectory.cpp
   src/trajectory_check.cpp
   src/ms_problem.cpp
+  src/condensed_kkt.cpp
+  src/condensed_aug_solver.cpp
   src/ipopt_solve.cpp
   src/planner.cpp)
 target_link_libraries(planemap_runtime PUBLIC planemap::common PRIVATE planemap_ipopt)

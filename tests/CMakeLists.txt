@@ -57,7 +57,8 @@ if(TARGET planemap_compiler)
 endif()
 
 if(TARGET planemap_runtime)
-  planemap_add_test(test_ms_problem SOURCES test_ms_problem.cpp LIBS planemap::runtime)
+  planemap_add_test(test_ms_problem SOURCES test_ms_problem.cpp ms_fixture.cpp LIBS planemap::runtime)
+  planemap_add_test(test_condensed_kkt SOURCES test_condensed_kkt.cpp ms_fixture.cpp LIBS planemap::runtime)
   add_executable(runtime_link_probe runtime_link_probe.cpp)
   target_link_libraries(runtime_link_probe PRIVATE planemap::runtime)
   add_test(NAME runtime_links_no_compiler_libraries

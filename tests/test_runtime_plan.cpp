@@ -171,21 +171,62 @@ TEST(RuntimePlan, BadQueriesGetAStatusAndAMessage) {
   EXPECT_THROW(Planner(c.map, bad), Error);
 }
 
-TEST(RuntimePlan, OneMapSharedByThreads) {
+// Eight threads plan on one map at once (every named query of two scenes, twice over): each
+// result is the serial one, to the last bit of the duration and the iteration count.
+TEST(RuntimePlan, EightThreadsOnOneMapGiveTheSerialResults) {
   const auto& c = compiledScene("multilayer");
   const Planner planner(c.map);
-  const Query q = queryOf(c.scene.queries.front());
-  const PlanResult ref = planner.plan(q);
-  ASSERT_EQ(ref.status, PlanStatus::kOk) << ref.message;
-  std::vector<double> durations(3, -1.0);
-  std::vector<std::thread> threads;
-  for (int i = 0; i < 3; ++i)
-    threads.emplace_back([&, i] {
-      const PlanResult r = planner.plan(q);
-      if (r.status == PlanStatus::kOk) durations[static_cast<std::size_t>(i)] = r.duration_s;
-    });
-  for (auto& t : threads) t.join();
-  for (double d : durations) EXPECT_DOUBLE_EQ(d, ref.duration_s);
+  std::vector<Query> queries;
+  for (const scenes::QuerySpec& qs : c.scene.queries) queries.push_back(queryOf(qs));
+  std::vector<PlanResult> serial;
+  for (const Query& q : queries) {
+    serial.push_back(planner.plan(q));
+    ASSERT_EQ(serial.back().status, PlanStatus::kOk) << serial.back().message;
+  }
+  const int threads = 8;
+  std::vector<PlanResult> parallel(static_cast<std::size_t>(threads));
+  std::vector<std::thread> pool;
+  for (int i = 0; i < threads; ++i)
+    pool.emplace_back([&, i] { parallel[static_cast<std::size_t>(i)] = planner.plan(queries[static_cast<std::size_t>(i) % queries.size()]); });
+  for (auto& t : pool) t.join();
+  for (int i = 0; i < threads; ++i) {
+    const PlanResult& a = parallel[static_cast<std::size_t>(i)];
+    const PlanResult& b = serial[static_cast<std::size_t>(i) % queries.size()];
+    EXPECT_EQ(a.status, PlanStatus::kOk) << "thread " << i << ": " << a.message;
+    EXPECT_EQ(a.iterations, b.iterations) << "thread " << i;
+    EXPECT_EQ(a.duration_s, b.duration_s) << "thread " << i;
+    EXPECT_EQ(a.length_m, b.length_m) << "thread " << i;
+  }
+}
+
+// The condensed KKT solver against MUMPS on whole solves: the same iterations and trajectory;
+// and with every condensed factorisation made to fail (a pivot tolerance nothing passes) every
+// matrix goes to MUMPS and the plan is still the same.
+TEST(RuntimePlan, CondensedKktSolverMatchesMumpsAndFallsBackToIt) {
+  for (const char* scene : {"multilayer", "building"}) {
+    const auto& c = compiledScene(scene);
+    PlannerConfig mumps_config, fallback_config;
+    mumps_config.optimizer.condensed_kkt = false;
+    fallback_config.optimizer.kkt_pivot_tolerance = 1e30;
+    const Planner condensed(c.map), mumps(c.map, mumps_config), fallback(c.map, fallback_config);
+    for (const scenes::QuerySpec& qs : c.scene.queries) {
+      const std::string what = std::string(scene) + "/" + qs.name;
+      const PlanResult a = condensed.plan(queryOf(qs)), b = mumps.plan(queryOf(qs)), f = fallback.plan(queryOf(qs));
+      ASSERT_EQ(a.status, PlanStatus::kOk) << what << ": " << a.message;
+      ASSERT_EQ(b.status, PlanStatus::kOk) << what << ": " << b.message;
+      ASSERT_EQ(f.status, PlanStatus::kOk) << what << ": " << f.message;
+      EXPECT_EQ(a.iterations, b.iterations) << what;
+      EXPECT_NEAR(a.duration_s, b.duration_s, 1e-6) << what;
+      EXPECT_NEAR(a.length_m, b.length_m, 1e-6) << what;
+      EXPECT_GT(a.kkt.condensed_factorizations, 0) << what;
+      EXPECT_EQ(a.kkt.fallback_factorizations, 0) << what;
+      EXPECT_EQ(b.kkt.condensed_factorizations + b.kkt.fallback_factorizations, 0) << what;
+      EXPECT_EQ(f.kkt.condensed_factorizations, 0) << what;
+      EXPECT_GT(f.kkt.fallback_factorizations, 0) << what;
+      EXPECT_EQ(f.iterations, b.iterations) << what;
+      EXPECT_NEAR(f.duration_s, b.duration_s, 1e-6) << what;
+    }
+  }
 }
 
 // The stretch case of ../shared/data: a 0.2 m voxel map of two helical ramp towers. The robot

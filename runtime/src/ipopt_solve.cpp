@@ -1,12 +1,15 @@
 #include "ipopt_solve.hpp"
 
-#include <algorithm>
-#include <mutex>
+#include "condensed_aug_solver.hpp"
 
+#include <algorithm>
+
+#include <IpAlgBuilder.hpp>
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptCalculatedQuantities.hpp>
 #include <IpIpoptData.hpp>
 #include <IpTNLP.hpp>
+#include <IpTNLPAdapter.hpp>
 #include <IpoptConfig.h>
 
 // The vendored Ipopt (runtime/third_party/ipopt), never Debian's 3.11 in /usr/include/coin.
@@ -111,11 +114,6 @@ class MsTnlp : public Ipopt::TNLP {
   std::vector<double> at_x_, g_, jac_;  // evalConstraints' point and results
 };
 
-std::mutex& ipoptMutex() {
-  static std::mutex m;
-  return m;
-}
-
 const char* describe(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
     case Ipopt::Solve_Succeeded: return "solved";
@@ -139,7 +137,9 @@ IpoptOutcome solveWithIpopt(const MsProblem& problem, const std::vector<double>&
                             std::chrono::steady_clock::time_point deadline) {
   IpoptOutcome out;
   Ipopt::SmartPtr<MsTnlp> nlp = new MsTnlp(problem, x0, deadline, config.exact_hessian);
-  std::lock_guard<std::mutex> lock(ipoptMutex());
+  // No lock: Ipopt 3.14 is thread-safe as long as no Ipopt object is shared between threads
+  // (each solve has its own application, NLP and solvers), and it serialises its calls into
+  // the sequential MUMPS (the fallback, or the solver with condensed_kkt off) itself.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", config.print_ipopt ? 5 : 0);
@@ -166,7 +166,25 @@ IpoptOutcome solveWithIpopt(const MsProblem& problem, const std::vector<double>&
     out.message = "Ipopt did not initialise";
     return out;
   }
-  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
+  Ipopt::ApplicationReturnStatus status;
+  if (config.condensed_kkt) {
+    // The KKT systems by the condensed pivot-free LDLᵀ in the trajectory's time order
+    // (condensed_aug_solver.hpp), MUMPS where it cannot; no residual checks of Ipopt's own
+    // (the solver refines and checks its solves).
+    app->Options()->SetStringValue("linear_solver", "custom");
+    app->Options()->SetStringValue("fast_step_computation", "yes");
+    std::vector<double> keys(static_cast<std::size_t>(problem.numVariables()));
+    for (int i = 0; i < problem.numVariables(); ++i) keys[static_cast<std::size_t>(i)] = problem.orderKey(i);
+    CondensedKktConfig kkt;
+    kkt.pivot_tolerance = config.kkt_pivot_tolerance;
+    Ipopt::SmartPtr<CondensedAugSystemSolver> solver = new CondensedAugSystemSolver(std::move(keys), kkt, &out.kkt);
+    Ipopt::SmartPtr<Ipopt::TNLPAdapter> adapter = new Ipopt::TNLPAdapter(GetRawPtr(nlp), ConstPtr(app->Jnlst()));
+    solver->setAdapter(GetRawPtr(adapter));
+    Ipopt::SmartPtr<Ipopt::AlgorithmBuilder> builder = new Ipopt::AlgorithmBuilder(GetRawPtr(solver), "condensed");
+    status = app->OptimizeNLP(GetRawPtr(adapter), builder);
+  } else {
+    status = app->OptimizeTNLP(nlp);
+  }
   out.solved = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   out.timed_out = nlp->timed_out_;
   out.message = describe(status);

@@ -1,10 +1,12 @@
 #pragma once
-// Ipopt on an MsProblem: limited-memory Hessian, constraints held by Ipopt itself (no penalty
-// or augmented Lagrangian needed), a wall-clock deadline checked every iteration.
+// Ipopt on an MsProblem: the exact (or limited-memory) Hessian, constraints held by Ipopt
+// itself (no penalty or augmented Lagrangian needed), the KKT systems by the condensed solver,
+// a wall-clock deadline checked every iteration.
 #include <chrono>
 #include <string>
 #include <vector>
 
+#include "planemap/runtime/condensed_kkt.hpp"
 #include "planemap/runtime/ms_problem.hpp"
 
 namespace planemap::runtime {
@@ -17,9 +19,10 @@ struct IpoptOutcome {
   double objective = 0.0;
   double max_constraint_violation = 0.0;  ///< Ipopt's unscaled primal infeasibility
   std::vector<double> x;
+  KktSolverStats kkt;  ///< what the condensed KKT solver did (zero with condensed_kkt off)
 };
 
-/// Solves from x0. Serialised process-wide: Debian's sequential MUMPS is not thread-safe.
+/// Solves from x0. Thread-safe: solves on several threads run at once.
 IpoptOutcome solveWithIpopt(const MsProblem& problem, const std::vector<double>& x0, const OptimizerConfig& config,
                             std::chrono::steady_clock::time_point deadline);
 

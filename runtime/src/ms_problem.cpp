@@ -73,6 +73,14 @@ MsProblem::MsProblem(const Map& map, MsProblemSpec spec, const RobotLimits& limi
   }
   eta_base_ = next;
   num_vars_ = next + static_cast<int>(parts) - 1;
+  order_key_.assign(static_cast<std::size_t>(num_vars_), 0.0);
+  for (int kn = 0; kn < num_knots_; ++kn) {
+    for (int c = 0; c < 6; ++c) order_key_[static_cast<std::size_t>(knotVar(kn, c))] = 4.0 * kn + 1;
+    if (kn < M) order_key_[static_cast<std::size_t>(durationVar(kn))] = 4.0 * kn + 2;
+    if (knot_pos_var_[static_cast<std::size_t>(kn)] >= 0)
+      for (int c = 0; c < 2; ++c) order_key_[static_cast<std::size_t>(knot_pos_var_[static_cast<std::size_t>(kn)] + c)] = 4.0 * kn;
+    if (knot_switch[static_cast<std::size_t>(kn)] >= 0) order_key_[static_cast<std::size_t>(etaVar(knot_switch[static_cast<std::size_t>(kn)]))] = 4.0 * kn;
+  }
 
   auto switchRef = [&](int sw, int plane) {
     const Connection& c = map_.connections.at(static_cast<std::size_t>(spec_.connections[static_cast<std::size_t>(sw)]));

@@ -277,8 +277,14 @@ PlanResult Planner::plan(const Query& q) const {
     result.constraints = problem.numConstraints();
     const std::vector<double> x0 = x_start ? *x_start : initialGuess(problem, knots, eta0, config_);
     const int earlier_iterations = outcome.iterations;
+    const KktSolverStats earlier_kkt = outcome.kkt;
     outcome = solveWithIpopt(problem, x0, rows, q.deadline);
     outcome.iterations += earlier_iterations;
+    outcome.kkt.condensed_factorizations += earlier_kkt.condensed_factorizations;
+    outcome.kkt.fallback_factorizations += earlier_kkt.fallback_factorizations;
+    outcome.kkt.solves += earlier_kkt.solves;
+    outcome.kkt.refinements += earlier_kkt.refinements;
+    outcome.kkt.max_relative_residual = std::max(outcome.kkt.max_relative_residual, earlier_kkt.max_relative_residual);
     std::vector<double> g(static_cast<std::size_t>(problem.numConstraints()));
     problem.constraints(outcome.x.data(), g.data(), nullptr);
     result.equality_error_m = 0.0;
@@ -311,14 +317,17 @@ PlanResult Planner::plan(const Query& q) const {
     repair_note = " (solved again with rows at every node)";
     if (!outcome.solved || outcome.timed_out) {
       const int iterations = outcome.iterations;
+      const KktSolverStats kkt = outcome.kkt;
       result = first_result;
       outcome = first_outcome;
       outcome.iterations = iterations;
+      outcome.kkt = kkt;
       repair_note = " (a second solve with rows at every node did not finish)";
     }
   }
   result.timings.optimize_ms = msSince(t0);
   result.iterations = outcome.iterations;
+  result.kkt = outcome.kkt;
   result.length_m = result.trajectory.length();
   result.duration_s = result.trajectory.duration();
   if (outcome.timed_out) return fail(PlanStatus::kTimedOut, "the deadline passed during the optimisation (" + std::to_string(outcome.iterations) + " Ipopt iterations)");

@@ -184,15 +184,19 @@ int main(int argc, char** argv) {
                         {"equality_error_m", r.equality_error_m},
                         {"switch_gap_m", r.switch_gap_m},
                         {"worst_constraint_violation", r.check.worstViolation()},
-                        {"worst_constraint", r.check.worstName()}};
+                        {"worst_constraint", r.check.worstName()},
+                        {"kkt_condensed_factorizations", r.kkt.condensed_factorizations},
+                        {"kkt_fallback_factorizations", r.kkt.fallback_factorizations},
+                        {"kkt_max_relative_residual", r.kkt.max_relative_residual}};
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("status: %s (%s)\n", rt::toString(r.status), r.message.c_str());
     std::printf("timings: locate %.3f ms, search %.3f ms, optimise %.1f ms\n", r.timings.locate_ms, r.timings.search_ms,
                 r.timings.optimize_ms);
     if (r.segments > 0)
-      std::printf("ipopt: %d iterations, %d segments, %d variables, %d constraints\n", r.iterations, r.segments,
-                  r.variables, r.constraints);
+      std::printf("ipopt: %d iterations, %d segments, %d variables, %d constraints; KKT systems: %d condensed, %d by MUMPS\n",
+                  r.iterations, r.segments, r.variables, r.constraints, r.kkt.condensed_factorizations,
+                  r.kkt.fallback_factorizations);
     if (ok) {
       std::printf("trajectory: %.2f m in %.2f s (searched path %.2f m)\n", r.length_m, r.duration_s, r.search.cost_m);
       std::string planes;

@@ -71,6 +71,10 @@ class MsProblem {
   /// line (all of a crease; a stretch of a seam), within [0, 1].
   void etaRange(int sw, double* lo, double* hi) const;
   int numKnots() const { return num_knots_; }
+  /// Where variable i sits along the trajectory (knot k's position or crossing point 4k, its
+  /// Hermite data 4k + 1, segment k's duration 4k + 2): the KKT solver's elimination order,
+  /// so that its matrix is banded in time.
+  double orderKey(int var) const { return order_key_[static_cast<std::size_t>(var)]; }
   /// Position of the end of segment k in its plane's frame, for the given x.
   Vec2 segmentEnd(const double* x, int segment) const;
   /// Kind of each constraint row, for reporting.
@@ -134,6 +138,7 @@ class MsProblem {
   int num_vars_ = 0;
   int eta_base_ = 0;
   std::vector<int> knot_pos_var_;
+  std::vector<double> order_key_;
   std::vector<Segment> segments_;
   std::vector<Row> rows_;
   std::vector<int> jac_rows_, jac_cols_;

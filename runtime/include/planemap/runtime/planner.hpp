@@ -11,6 +11,7 @@
 
 #include "planemap/common/map.hpp"
 #include "planemap/common/status.hpp"
+#include "planemap/runtime/condensed_kkt.hpp"
 #include "planemap/runtime/graph_search.hpp"
 #include "planemap/runtime/plan_status.hpp"
 #include "planemap/runtime/planner_config.hpp"
@@ -53,6 +54,7 @@ struct PlanResult {
   double equality_error_m = 0.0;  ///< largest plane-end / knot position error [m]
   double switch_gap_m = 0.0;      ///< largest jump of the position at a plane switch [m]
   TrajectoryCheck check;          ///< constraints sampled at 50 Hz
+  KktSolverStats kkt;             ///< the KKT systems: how many the condensed solver and MUMPS factorised
   double length_m = 0.0;
   double duration_s = 0.0;
 };

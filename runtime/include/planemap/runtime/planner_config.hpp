@@ -53,6 +53,10 @@ struct OptimizerConfig {
   bool exact_hessian = true;            ///< Newton steps with the Hessian (analytic in the Hermite data,
                                         ///< differenced in the durations); false: Ipopt's limited-memory approximation
   int lbfgs_history = 6;                ///< limited-memory Hessian history
+  bool condensed_kkt = true;            ///< Ipopt's KKT systems condensed and factorised without pivoting in
+                                        ///< time order (MUMPS where that fails); false: MUMPS for all
+  double kkt_pivot_tolerance = 1e-13;   ///< a condensed pivot below this fraction of its row's largest entry
+                                        ///< fails the factorisation (MUMPS takes that matrix)
   bool print_ipopt = false;             ///< Ipopt's own log on stdout
 };
 
