@@ -66,13 +66,16 @@ if(TARGET planemap_compiler)
 endif()
 
 if(TARGET planemap_runtime)
-  planemap_add_test(test_ms_problem SOURCES test_ms_problem.cpp LIBS planemap::runtime)
+  planemap_add_test(test_ms_problem SOURCES test_ms_problem.cpp ms_fixture.cpp LIBS planemap::runtime)
+  planemap_add_test(test_condensed_kkt SOURCES test_condensed_kkt.cpp ms_fixture.cpp LIBS planemap::runtime)
   add_executable(runtime_link_probe runtime_link_probe.cpp)
   target_link_libraries(runtime_link_probe PRIVATE planemap::runtime)
   add_test(NAME runtime_links_no_compiler_libraries
            COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_runtime_links.sh" $<TARGET_FILE:runtime_link_probe>)
   add_test(NAME runtime_library_links_no_compiler_libraries
            COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_runtime_links.sh" $<TARGET_FILE:planemap_runtime>)
+  add_test(NAME runtime_uses_vendored_ipopt
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_vendored_ipopt.sh" $<TARGET_FILE:planemap_runtime>)
   add_test(NAME planemap_plan_links_no_compiler_libraries
            COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_runtime_links.sh" $<TARGET_FILE:planemap-plan>)
   if(TARGET planemap_compiler)
