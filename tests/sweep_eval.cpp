@@ -25,6 +25,7 @@ double msSince(Clock::time_point t0) { return std::chrono::duration<double, std:
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kMinObserved = 0.5;   // a plane the scan saw less of cannot be asked for
 constexpr double kMinAreaM2 = 1.0;     // the compiler keeps planes from 1 m^2
+constexpr double kMinPoints = 50.0;    // nor one the scan put fewer points on than a plane fit needs
 constexpr double kNormalDeg = 3.0, kOffsetM = 0.05, kLineM = 0.15;
 
 std::string fmt(double v, int precision = 2) {
@@ -137,15 +138,43 @@ BuildingResult evaluateBuilding(std::uint64_t seed, const SweepOptions& options)
   // Which truth planes count: seen by the scan, big enough.
   std::vector<bool> counted(truth.planes.size(), false);
   for (std::size_t t = 0; t < truth.planes.size(); ++t) {
-    counted[t] = truth.planes[t].observed_fraction >= kMinObserved && truth.planes[t].area_m2 >= kMinAreaM2;
+    const scenes::TruthPlane& tp = truth.planes[t];
+    counted[t] = tp.observed_fraction >= kMinObserved && tp.area_m2 >= kMinAreaM2 &&
+                 tp.area_m2 * tp.observed_fraction * b.sample.density_per_m2 >= kMinPoints;
     r.truth_planes += counted[t] ? 1 : 0;
+  }
+  // A query is asked of the map if its goal is reachable through planes the scan saw (a flight
+  // with a dozen points on it cannot be found by anything).
+  std::vector<bool> asked(truth.queries.size(), false);
+  for (std::size_t qi = 0; qi < truth.queries.size(); ++qi) {
+    const scenes::TruthQuery& q = truth.queries[qi];
+    if (!q.reachable) continue;
+    const int a = scenes::truthPlaneAt(truth, q.start.head<3>()), g = scenes::truthPlaneAt(truth, q.goal.head<3>());
+    std::vector<bool> seen(truth.planes.size(), false);
+    std::vector<int> stack;
+    if (a >= 0 && counted[static_cast<std::size_t>(a)]) stack.push_back(a), seen[static_cast<std::size_t>(a)] = true;
+    while (!stack.empty()) {
+      const int p = stack.back();
+      stack.pop_back();
+      for (const scenes::TruthConnection& c : truth.connections) {
+        const int o = c.plane_a == p ? c.plane_b : c.plane_b == p ? c.plane_a : -1;
+        if (!c.crossable || o < 0 || seen[static_cast<std::size_t>(o)] || !counted[static_cast<std::size_t>(o)]) continue;
+        seen[static_cast<std::size_t>(o)] = true;
+        stack.push_back(o);
+      }
+    }
+    asked[qi] = g >= 0 && seen[static_cast<std::size_t>(g)];
+    if (!asked[qi]) ++r.reachable_unseen;
   }
   for (const scenes::TruthConnection& c : truth.connections) {
     if (c.crossable && counted[static_cast<std::size_t>(c.plane_a)] && counted[static_cast<std::size_t>(c.plane_b)]) {
       ++r.truth_connections;
     }
   }
-  for (const scenes::TruthQuery& q : truth.queries) (q.reachable ? r.reachable : r.unreachable) += 1;
+  for (std::size_t qi = 0; qi < truth.queries.size(); ++qi) {
+    if (asked[qi]) ++r.reachable;
+    if (!truth.queries[qi].reachable) ++r.unreachable;
+  }
   if (!s.ok()) {
     fail("compile failed", s.message());
     return r;
@@ -284,7 +313,9 @@ BuildingResult evaluateBuilding(std::uint64_t seed, const SweepOptions& options)
   sc.clearance_m = pc.robot.safety_distance_m;
   sc.endpoint_clearance_m = pc.robot.endpoint_clearance_fraction * pc.robot.safety_distance_m;
   const runtime::Planner planner(map, pc);
-  for (const scenes::TruthQuery& q : truth.queries) {
+  for (std::size_t qi = 0; qi < truth.queries.size(); ++qi) {
+    const scenes::TruthQuery& q = truth.queries[qi];
+    if (q.reachable && !asked[qi]) continue;  // through a plane the scan barely saw
     runtime::Location ls, lg;
     const bool located = runtime::locate(map, q.start.head<3>(), pc.locate, &ls) && runtime::locate(map, q.goal.head<3>(), pc.locate, &lg);
     runtime::SearchResult sr;
@@ -337,6 +368,7 @@ void SweepTotals::add(const BuildingResult& r) {
   connections_joined += r.connections_joined;
   false_joins += r.false_joins;
   reachable += r.reachable;
+  reachable_unseen += r.reachable_unseen;
   with_graph_path += r.with_graph_path;
   planned_ok += r.planned_ok;
   unreachable += r.unreachable;

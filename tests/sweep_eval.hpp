@@ -31,7 +31,8 @@ struct BuildingResult {
   std::size_t points = 0;
   bool compiled = false;
   double generate_ms = 0.0, compile_ms = 0.0, plan_ms = 0.0;
-  // Planes: the truth's observed planes of at least 1 m^2, and the map's of at least 1 m^2 Safe.
+  // Planes: the truth's planes of at least 1 m^2 that the scan saw (half of them, 50 points or
+  // more), and the map's of at least 1 m^2 Safe.
   int truth_planes = 0, planes_found = 0;
   int map_planes = 0, map_planes_true = 0;
   // Connections a robot can cross between observed planes, found (a line within 0.15 m) and
@@ -39,6 +40,7 @@ struct BuildingResult {
   int truth_connections = 0, connections_found = 0, connections_joined = 0, false_joins = 0;
   // Queries.
   int reachable = 0, with_graph_path = 0, planned_ok = 0;
+  int reachable_unseen = 0;  ///< reachable in the building, but only through a plane the scan saw too little of
   int unreachable = 0, unreachable_with_path = 0;
   std::vector<double> plan_ms_each;
   std::vector<SweepFailure> failures;
@@ -53,7 +55,7 @@ struct SweepTotals {
   int buildings = 0, compiled = 0;
   int truth_planes = 0, planes_found = 0, map_planes = 0, map_planes_true = 0;
   int truth_connections = 0, connections_joined = 0, false_joins = 0;
-  int reachable = 0, with_graph_path = 0, planned_ok = 0, unreachable = 0, unreachable_with_path = 0;
+  int reachable = 0, with_graph_path = 0, planned_ok = 0, unreachable = 0, unreachable_with_path = 0, reachable_unseen = 0;
   void add(const BuildingResult& r);
   double planeRecall() const { return ratio(planes_found, truth_planes); }
   double planePrecision() const { return ratio(map_planes_true, map_planes); }

@@ -102,6 +102,45 @@ int dropUndersides(std::vector<PlaneCandidate>& tp, const MergeConfig& config, d
   return dropped;
 }
 
+/// The level planes at a stair flight's top or bottom: some of their points within 0.3 m of
+/// the flight's points that lie in its top or bottom 0.5 m of height, at that end's height.
+std::vector<bool> landingsAtFlightEnds(const AnalysedCloud& cloud, const std::vector<PlaneCandidate>& tp,
+                                       const ClassifyConfig& classify) {
+  const double cell = 0.3;
+  std::vector<bool> out(tp.size(), false);
+  for (const PlaneCandidate& st : tp) {
+    if (st.kind != PlaneKind::kStair || st.indices.empty()) continue;
+    double zlo = 1e300, zhi = -1e300;
+    for (int i : st.indices) {
+      zlo = std::min(zlo, static_cast<double>(cloud.points[static_cast<std::size_t>(i)].z()));
+      zhi = std::max(zhi, static_cast<double>(cloud.points[static_cast<std::size_t>(i)].z()));
+    }
+    std::unordered_set<std::int64_t> ends;  // cells of the flight's end points
+    for (int i : st.indices) {
+      const Point3f& q = cloud.points[static_cast<std::size_t>(i)];
+      if (q.z() > zlo + 0.5 && q.z() < zhi - 0.5) continue;
+      ends.insert(cellKey(cellIndex(q.x(), cell), cellIndex(q.y(), cell), cellIndex(q.z(), cell)));
+    }
+    for (std::size_t k = 0; k < tp.size(); ++k) {
+      const PlaneCandidate& p = tp[k];
+      if (out[k] || p.kind != PlaneKind::kFloor || p.inclination_rad > classify.floor_max_deg * kDeg) continue;
+      const double z = p.centroid.z();
+      if (std::min(std::abs(z - zlo), std::abs(z - zhi)) > 0.3) continue;
+      for (int i : p.indices) {
+        const Point3f& q = cloud.points[static_cast<std::size_t>(i)];
+        const int cx = cellIndex(q.x(), cell), cy = cellIndex(q.y(), cell), cz = cellIndex(q.z(), cell);
+        bool near = false;
+        for (int d = 0; d < 27 && !near; ++d) near = ends.count(cellKey(cx + d % 3 - 1, cy + (d / 3) % 3 - 1, cz + d / 9 - 1)) > 0;
+        if (near) {
+          out[k] = true;
+          break;
+        }
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Status classifyPlanes(const AnalysedCloud& cloud, const Segments& segments, const ClassifyConfig& config,
@@ -190,12 +229,17 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
   }
   // 2. Slab undersides.
   counts.dropped_undersides = dropUndersides(tp, config, 0.0, cloud);
-  // 3. Too small or too narrow to drive on (a wall's top): clutter, so an obstacle where it stands.
+  // 3. Too small or too narrow to drive on (a wall's top): clutter, so an obstacle where it
+  //    stands. But a level plane at the end of a stair flight is the landing that joins it to
+  //    the next flight, however small the flights leave it (a quarter landing a flight wide
+  //    loses half a tread to each flight): it stays down to min_landing_area_m2.
   {
+    const std::vector<bool> landing = landingsAtFlightEnds(cloud, tp, classify);
     std::vector<PlaneCandidate> kept;
-    for (PlaneCandidate& p : tp) {
-      if (detail::projectedArea(cloud, p, kAreaCellM) < classify.min_plane_area_m2 ||
-          planeWidth(cloud, p) < classify.min_plane_width_m) {
+    for (std::size_t k = 0; k < tp.size(); ++k) {
+      PlaneCandidate& p = tp[k];
+      const double min_area = landing[k] ? classify.min_landing_area_m2 : classify.min_plane_area_m2;
+      if (detail::projectedArea(cloud, p, kAreaCellM) < min_area || planeWidth(cloud, p) < classify.min_plane_width_m) {
         planes->clutter.insert(planes->clutter.end(), p.indices.begin(), p.indices.end());
       } else {
         kept.push_back(std::move(p));

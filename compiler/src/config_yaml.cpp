@@ -46,6 +46,7 @@ std::vector<Binding> bindings() {
                       nullptr, nullptr, [](CompilerConfig& c) { return &c.frame_id; }});
   PM_REAL("robot.height_m", robot.height_m, 0.05, 5.0, "obstacles lower than this above a plane block it [m]");
   PM_REAL("robot.safety_distance_m", robot.safety_distance_m, 0.0, 3.0, "distance graph vertices and edge paths keep from obstacles [m]");
+  PM_REAL("robot.max_slope_deg", robot.max_slope_deg, 0.0, 90.0, "the steepest ramp or stair the robot climbs: a steeper one stays a plane of the map, but the graph does not join it [deg]");
   PM_REAL("preanalyse.voxel_size_m", preanalyse.voxel_size_m, 0.005, 1.0, "voxel-grid downsampling leaf size [m]");
   PM_INT("preanalyse.outlier_neighbours", preanalyse.outlier_neighbours, 0, 200, "statistical outlier removal neighbours (0 turns it off)");
   PM_REAL("preanalyse.outlier_stddev", preanalyse.outlier_stddev, 0.1, 100.0, "points beyond mean + this * stddev of neighbour distance are dropped");
@@ -70,6 +71,7 @@ std::vector<Binding> bindings() {
   PM_REAL("classify.min_vertical_deg", classify.min_vertical_deg, 30.0, 90.0, "planes inclined at least this are vertical obstacles [deg]");
   PM_REAL("classify.max_plane_rms_m", classify.max_plane_rms_m, 0.001, 1.0, "segments fitting their plane worse than this are clutter [m]");
   PM_REAL("classify.min_plane_area_m2", classify.min_plane_area_m2, 0.0, 1000.0, "traversable planes smaller than this are clutter [m^2]");
+  PM_REAL("classify.min_landing_area_m2", classify.min_landing_area_m2, 0.0, 1000.0, "... but a level plane at the top or bottom of a stair flight (a landing, which joins it to the next) is kept from this [m^2]");
   PM_REAL("classify.min_plane_width_m", classify.min_plane_width_m, 0.0, 100.0, "traversable planes narrower than this are clutter (wall tops) [m]");
   PM_REAL("classify.floor_max_deg", classify.floor_max_deg, 0.0, 30.0, "traversable planes flatter than this are floors, steeper ones ramps [deg]");
   PM_REAL("terraces.max_quantum_m", terraces.max_quantum_m, 0.0, 2.0, "a cloud whose heights lie on a lattice with steps up to this is a voxel map, its ramps stored as terraces one step high (0 turns the stage off) [m]");
@@ -99,14 +101,21 @@ std::vector<Binding> bindings() {
   PM_REAL("merge.adjacency_m", merge.adjacency_m, 0.01, 5.0, "coplanar planes whose points come this close are merged [m]");
   PM_REAL("merge.max_slab_thickness_m", merge.max_slab_thickness_m, 0.0, 5.0, "a plane with a parallel plane at most this far above ... [m]");
   PM_REAL("merge.thickness_cover", merge.thickness_cover, 0.0, 1.0, "... covering this fraction of it is a slab's underside and dropped");
+  PM_REAL("ceilings.contact_min_m", ceilings.contact_min_m, 0.0, 1.0, "obstacle points at least this far off a level plane ... [m]");
+  PM_REAL("ceilings.contact_max_m", ceilings.contact_max_m, 0.0, 2.0, "... and at most this far (under a slab's thickness) touch it: walls stand on a floor and end at a ceiling [m]");
+  PM_INT("ceilings.min_contact_points", ceilings.min_contact_points, 1, 1000000, "a level plane touched from below by at least this many obstacle points ...");
+  PM_REAL("ceilings.below_ratio", ceilings.below_ratio, 1.0, 1000.0, "... and this many times more than from above is a ceiling seen from below, and dropped");
   PM_REAL("boundary.expansion_m", boundary.expansion_m, 0.0, 5.0, "convex boundary pushed outward by this [m]");
   PM_REAL("connect.min_angle_deg", connect.min_angle_deg, 0.1, 90.0, "planes closer to parallel than this do not connect [deg]");
+  PM_REAL("connect.max_stair_turn_deg", connect.max_stair_turn_deg, 0.0, 180.0, "two stair planes connect directly only if their ascent directions agree within this (two pieces of one flight); flights at an angle meet through their landing [deg]");
   PM_REAL("connect.min_length_m", connect.min_length_m, 0.0, 100.0, "shorter connection lines are dropped [m]");
   PM_REAL("connect.max_point_distance_m", connect.max_point_distance_m, 0.01, 5.0, "a connection needs points of both planes this close to it [m]");
   PM_REAL("connect.seam_min_inclination_deg", connect.seam_min_inclination_deg, 0.0, 90.0, "two planes, neither a stair and one inclined at least this, that do not meet in a crease (neighbouring pieces of a curved ramp, a shallow ramp and its landing) ... [deg]");
   PM_REAL("connect.seam_height_tol_m", connect.seam_height_tol_m, 0.0, 1.0, "... join along the seam where their points meet, if their heights there differ by at most this on average [m]");
   PM_REAL("grid.resolution_m", grid.resolution_m, 0.01, 2.0, "grid cell size [m]");
-  PM_INT("grid.fill_holes_cells", grid.fill_holes_cells, 0, 20, "morphological closing radius for the Safe mask [cells]");
+  PM_INT("grid.fill_holes_cells", grid.fill_holes_cells, 0, 20, "morphological closing radius for the Safe mask, at least [cells]");
+  PM_REAL("grid.fill_gain_fraction", grid.fill_gain_fraction, 0.0, 1.0, "... grown a cell at a time while each step makes more than this fraction of the plane Safe: on a sparse scan (a few points per m^2) the gaps between points are several cells wide, on a dense one the first step gains nothing (0: grow to max_fill_m)");
+  PM_REAL("grid.max_fill_m", grid.max_fill_m, 0.0, 10.0, "... up to this radius [m]");
   PM_REAL("grid.overlap_depth_m", grid.overlap_depth_m, 0.0, 20.0, "Overlap is marked this far past a connection line [m]");
   PM_REAL("grid.line_fill_m", grid.line_fill_m, 0.0, 5.0, "Unknown cells on the plane's own side of a connection line, across from it and this close to it, become Safe [m]");
   PM_REAL("grid.alpha_m", grid.alpha_m, 0.01, 10.0, "alpha-shape radius for vertical planes' boundaries [m]");
@@ -236,6 +245,9 @@ Status validateConfig(const CompilerConfig& config) {
   {
     const Status g = checkGravityConfig(config.gravity);
     if (!g.ok()) return g;
+  }
+  if (config.ceilings.contact_min_m >= config.ceilings.contact_max_m) {
+    return Status(StatusCode::kInvalidArgument, "config ceilings.contact_min_m must be below ceilings.contact_max_m");
   }
   if (config.classify.max_traversable_deg >= config.classify.min_vertical_deg) {
     return Status(StatusCode::kInvalidArgument, "config classify.max_traversable_deg must be below classify.min_vertical_deg");

@@ -198,6 +198,13 @@ std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, 
       const PlaneGeometry& A = planes[i];
       const PlaneGeometry& B = planes[j];
       Vec3 e0, e1, s0, s1;
+      // Two flights meet in a crease only as pieces of one flight (ascents within
+      // max_stair_turn_deg): flights at an angle, or turning back on a half landing, are joined
+      // through their landing, where the robot turns.
+      if (A.kind == PlaneKind::kStair && B.kind == PlaneKind::kStair &&
+          A.world_from_plane.linear().col(0).dot(B.world_from_plane.linear().col(0)) < std::cos(config.max_stair_turn_deg * M_PI / 180.0)) {
+        continue;
+      }
       const bool crease = creaseConnection(A, B, config, &e0, &e1);
       // Planes that do not meet in a crease, at least one of them inclined (neighbouring pieces
       // of a curved ramp cross each other along the ramp, not across it; a shallow ramp meets

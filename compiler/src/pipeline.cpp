@@ -92,6 +92,11 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
   const MergeCounts merged = mergePlanes(analysed, config.merge, config.classify, &planes);
   timer.finish("merge", std::to_string(merged.merged) + " merged, " + std::to_string(merged.dropped_undersides) +
                             " undersides dropped, " + std::to_string(planes.traversable.size()) + " traversable planes");
+  timer.start();
+  std::vector<double> ceiling_heights;
+  const int ceilings_touched = dropCeilingsByContact(analysed, config.ceilings, &planes, &ceiling_heights);
+  timer.finish("ceilings", std::to_string(ceilings_touched) + " ceilings (touched from below) dropped, " +
+                               std::to_string(planes.traversable.size()) + " traversable planes");
   if (planes.traversable.empty()) {
     return Status(StatusCode::kEmptyInput, "no traversable surface found in the cloud (no level or inclined plane of at least " +
                                                std::to_string(config.classify.min_plane_area_m2) + " m^2)");
@@ -112,7 +117,7 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
   ObstaclePoints obstacles;
   s = obstaclePoints(analysed, planes, config.grid, &obstacles);
   if (!s.ok()) return s;
-  const int ceilings = dropCeilings(&geometry, &map.connections, obstacles, config.robot);
+  const int ceilings = dropCeilings(&geometry, &map.connections, obstacles, config.robot, ceiling_heights);
   timer.finish("obstacles", std::to_string(obstacles.size()) + " obstacle points, " + std::to_string(ceilings) +
                                 " ceilings dropped, " + std::to_string(geometry.size()) + " planes left");
   if (geometry.empty()) return Status(StatusCode::kEmptyInput, "no traversable surface left after dropping ceilings");
@@ -144,7 +149,10 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
   timer.finish("graph", std::to_string(map.vertices.size()) + " vertices, " + std::to_string(map.edges.size()) + " edges" +
                             (gs.connections_without_vertex ? ", " + std::to_string(gs.connections_without_vertex) +
                                                                  " connections without a feasible vertex"
-                                                           : ""));
+                                                           : "") +
+                            (gs.connections_too_steep ? ", " + std::to_string(gs.connections_too_steep) +
+                                                            " connections to planes steeper than robot.max_slope_deg"
+                                                      : ""));
   mapToCloudFrame(level, &map);
   map.meta.frame_id = config.frame_id;
   map.meta.compiler_version = std::string("planemapc ") + PLANEMAP_VERSION_STRING;

@@ -31,6 +31,10 @@ GraphStats buildPlaneGraph(Map* map, const GraphConfig& config, const RobotConfi
     const Connection& con = map->connections[ci];
     const Plane& a = map->planes[static_cast<std::size_t>(con.plane_a)];
     const Plane& b = map->planes[static_cast<std::size_t>(con.plane_b)];
+    if (std::max(a.inclination_rad, b.inclination_rad) > robot.max_slope_deg * M_PI / 180.0) {
+      ++stats.connections_too_steep;
+      continue;
+    }
     // Only where the robot can switch planes (all of a crease; the stretch of a seam where the
     // two planes meet).
     double lo = 0.0, hi = 1.0;

@@ -10,6 +10,7 @@
 //   Boundary   Overlap cells next to Safe ones (the sides of a ramp or stair, not its line)
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "planemap/common/geometry.hpp"
@@ -21,6 +22,39 @@ namespace {
 constexpr int kPadCells = 3;
 
 std::uint8_t u8(CellState s) { return static_cast<std::uint8_t>(s); }
+
+/// The Safe mask closed with radius r cells: a square for one cell, a disc beyond.
+cv::Mat closed(const cv::Mat& observed, int r) {
+  cv::Mat out;
+  if (r <= 0) return observed.clone();
+  const int k = 2 * r + 1;
+  cv::morphologyEx(observed, out, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(r == 1 ? cv::MORPH_RECT : cv::MORPH_ELLIPSE, cv::Size(k, k)));
+  return out;
+}
+
+/// The closing radius that follows the scan's own gaps: starting from fill_holes_cells, it
+/// grows a cell at a time while each step still makes more than fill_gain_fraction of the
+/// plane's cells Safe (on a sparse scan the gaps between points are several cells wide; on a
+/// dense one or a voxel map the first step gains nothing), up to max_fill_m.
+int closingRadius(const cv::Mat& observed, const cv::Mat& inside, const GridConfig& config) {
+  const double hull = std::max(1, cv::countNonZero(inside));
+  auto coverage = [&](int r) {
+    cv::Mat c;
+    cv::bitwise_and(closed(observed, r), inside, c);
+    return cv::countNonZero(c);
+  };
+  int r = config.fill_holes_cells;
+  const int max_r = std::max(r, static_cast<int>(config.max_fill_m / config.resolution_m));
+  int have = coverage(r);
+  while (r < max_r) {
+    const int next = coverage(r + 1);
+    if (next - have < config.fill_gain_fraction * hull) break;
+    ++r;
+    have = next;
+  }
+  return r;
+}
 
 }  // namespace
 
@@ -52,13 +86,16 @@ Status rasterisePlanes(const std::vector<PlaneGeometry>& planes, const std::vect
       if (g.cellOf(p, &r, &c)) safe.at<std::uint8_t>(r, c) = 255;
     }
     const cv::Mat observed = safe.clone();
-    if (config.fill_holes_cells > 0) {
-      const int k = 2 * config.fill_holes_cells + 1;
-      cv::morphologyEx(safe, safe, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
-    }
+    cv::Mat inside(g.rows, g.cols, CV_8U, cv::Scalar(0));
     for (int r = 0; r < g.rows; ++r) {
       for (int c = 0; c < g.cols; ++c) {
-        if (safe.at<std::uint8_t>(r, c) && pointInPolygon(P.polygon, g.cellCenter(r, c))) {
+        if (pointInPolygon(P.polygon, g.cellCenter(r, c))) inside.at<std::uint8_t>(r, c) = 255;
+      }
+    }
+    safe = closed(observed, closingRadius(observed, inside, config));
+    for (int r = 0; r < g.rows; ++r) {
+      for (int c = 0; c < g.cols; ++c) {
+        if (safe.at<std::uint8_t>(r, c) && inside.at<std::uint8_t>(r, c)) {
           g.states[g.index(r, c)] = u8(CellState::kSafe);
         }
       }

@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
               options.plan ? " and every reachable one planned with the default planner config (50 Hz check, 1 % tolerance)" : "");
   std::printf("| rate | value | target |\n|---|---|---|\n");
   std::printf("| buildings compiled | %d of %d | all |\n", totals.compiled, totals.buildings);
-  std::printf("| plane recall (observed truth planes of >= 1 m^2 found with their kind, within 3 deg and 5 cm) | %.1f %% (%d of %d) | >= 98 %% |\n",
+  std::printf("| plane recall (truth planes of >= 1 m^2 the scan saw, half of them and 50 points or more, found with their kind, within 3 deg and 5 cm) | %.1f %% (%d of %d) | >= 98 %% |\n",
               pct(totals.planeRecall()), totals.planes_found, totals.truth_planes);
   std::printf("| plane precision (map planes of >= 1 m^2 Safe lying on a truth plane) | %.1f %% (%d of %d) | |\n",
               pct(totals.planePrecision()), totals.map_planes_true, totals.map_planes);
@@ -108,7 +108,9 @@ int main(int argc, char** argv) {
     std::printf("| reachable queries planned `ok` within every limit at 50 Hz | %.1f %% (%d of %d) | >= 95 %% |\n",
                 pct(totals.plannedRate()), totals.planned_ok, totals.reachable);
   }
-  std::printf("| unreachable queries given a path | %d of %d | 0 |\n\n", totals.unreachable_with_path, totals.unreachable);
+  std::printf("| unreachable queries given a path | %d of %d | 0 |\n", totals.unreachable_with_path, totals.unreachable);
+  std::printf("| reachable queries not asked (through a plane the scan put under 50 points on) | %d | |\n\n",
+              totals.reachable_unseen);
   std::printf("| figure | median | 90th percentile | max |\n|---|---|---|---|\n");
   std::printf("| points per cloud | %.0f | %.0f | %.0f |\n", median(points), percentile(points, 0.9), percentile(points, 1.0));
   std::printf("| compile [s] | %.1f | %.1f | %.1f |\n", median(compile_ms) / 1000, percentile(compile_ms, 0.9) / 1000,

@@ -9,6 +9,7 @@ namespace planemap::compiler {
 struct RobotConfig {
   double height_m = 0.7;             ///< obstacles lower than this above a plane block it [m]
   double safety_distance_m = 0.3;    ///< ESDF distance a vertex or edge path keeps from obstacles [m]
+  double max_slope_deg = 35.0;       ///< the steepest ramp or stair it climbs: steeper planes stay in the map, unconnected [deg]
 };
 
 struct PreanalyseConfig {
@@ -43,6 +44,7 @@ struct ClassifyConfig {
   double min_vertical_deg = 60.0;     ///< planes inclined at least this are vertical obstacles [deg]
   double max_plane_rms_m = 0.05;      ///< segments fitting their plane worse than this are clutter [m]
   double min_plane_area_m2 = 1.0;     ///< traversable planes smaller than this are clutter [m^2]
+  double min_landing_area_m2 = 0.3;   ///< ... but a level plane at a stair flight's end (a landing) from this [m^2]
   double min_plane_width_m = 0.5;     ///< traversable planes narrower than this are clutter (wall tops) [m]
   double floor_max_deg = 3.0;         ///< traversable planes flatter than this are floors, else ramps [deg]
 };
@@ -84,6 +86,14 @@ struct MergeConfig {
   double thickness_cover = 0.5;       ///< ... covering this fraction of it, is a slab's underside
 };
 
+/// Ceilings: walls stand on a floor and end at a ceiling.
+struct CeilingConfig {
+  double contact_min_m = 0.03;       ///< obstacle points this far or farther off a level plane ... [m]
+  double contact_max_m = 0.12;       ///< ... and at most this far (less than a slab's thickness) touch it [m]
+  int min_contact_points = 20;       ///< a plane touched from below by at least this many ...
+  double below_ratio = 3.0;          ///< ... and this many times more than from above is a ceiling
+};
+
 struct BoundaryConfig {
   double expansion_m = 0.25;          ///< convex boundary pushed outward by this [m]
 };
@@ -91,6 +101,7 @@ struct BoundaryConfig {
 struct ConnectConfig {
   double min_angle_deg = 4.0;         ///< planes closer to parallel than this do not connect [deg]
   double min_length_m = 0.4;          ///< shorter connection lines are dropped [m]
+  double max_stair_turn_deg = 30.0;   ///< two stair planes connect only if their ascents agree this well (pieces of one flight) [deg]
   double max_point_distance_m = 0.35; ///< a connection needs points of both planes this close to it [m]
   double seam_min_inclination_deg = 3.0; ///< two planes, one inclined at least this, that do not meet in a crease ...
   double seam_height_tol_m = 0.1;     ///< ... join along the seam where their points meet if their heights there agree this well [m]
@@ -98,7 +109,9 @@ struct ConnectConfig {
 
 struct GridConfig {
   double resolution_m = 0.1;          ///< cell size [m]
-  int fill_holes_cells = 1;           ///< morphological closing radius for the Safe mask [cells]
+  int fill_holes_cells = 1;           ///< morphological closing radius for the Safe mask, at least [cells]
+  double fill_gain_fraction = 0.02;   ///< ... grown a cell at a time while each step makes this fraction of the plane more Safe (sparse scans)
+  double max_fill_m = 1.0;            ///< ... up to this radius [m]
   double overlap_depth_m = 1.0;       ///< how far past a connection line Overlap is marked [m]
   double line_fill_m = 0.6;           ///< Unknown cells this close to a line on the plane's own side become Safe [m]
   double alpha_m = 0.15;              ///< alpha-shape radius for vertical planes' boundaries [m]
@@ -122,6 +135,7 @@ struct CompilerConfig {
   TerraceConfig terraces;
   StairConfig stairs;
   MergeConfig merge;
+  CeilingConfig ceilings;
   BoundaryConfig boundary;
   ConnectConfig connect;
   GridConfig grid;

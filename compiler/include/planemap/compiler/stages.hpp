@@ -68,11 +68,20 @@ Status computeBoundaries(const AnalysedCloud& cloud, const std::vector<PlaneCand
 /// Connection lines from pairwise intersections of the planes' polygons.
 std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, const ConnectConfig& config);
 
+/// Drops the ceilings among the level planes: those whose obstacle points within the contact
+/// band (contact_min_m to contact_max_m off the plane, over its footprint) lie below it, at
+/// least min_contact_points and below_ratio times as many as above. They become clutter, and
+/// their heights are appended to `heights`. Returns the number dropped.
+int dropCeilingsByContact(const AnalysedCloud& cloud, const CeilingConfig& config, ClassifiedPlanes* planes,
+                          std::vector<double>* heights = nullptr);
+
 /// Drops ceilings seen from below (level planes with no connection, a traversable plane below
 /// them 1.5 to 6 m down under most of their area, and nothing standing on them) and stair
-/// planes connected to nothing. Connection indices are remapped. Returns the number dropped.
+/// planes connected to nothing; and unconnected level pieces, with nothing on them, at the
+/// height of a dropped ceiling or one in `ceiling_heights`. Connection indices are remapped.
+/// Returns the number dropped.
 int dropCeilings(std::vector<PlaneGeometry>* planes, std::vector<Connection>* connections, const ObstaclePoints& obstacles,
-                 const RobotConfig& robot);
+                 const RobotConfig& robot, const std::vector<double>& ceiling_heights = {});
 
 /// Obstacle points: alpha-shape boundaries of vertical planes (CGAL) and all clutter points.
 Status obstaclePoints(const AnalysedCloud& cloud, const ClassifiedPlanes& planes, const GridConfig& config,
@@ -89,7 +98,8 @@ void computeEsdf(PlaneGrid* grid);
 
 /// The plane graph: a feasible vertex per connection line, edges from in-plane grid search.
 struct GraphStats {
-  int connections_without_vertex = 0;
+  int connections_without_vertex = 0;  ///< no feasible point on the line (blocked, or the planes never meet)
+  int connections_too_steep = 0;       ///< a plane steeper than robot.max_slope_deg
 };
 GraphStats buildPlaneGraph(Map* map, const GraphConfig& config, const RobotConfig& robot);
 
