@@ -180,8 +180,24 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
     const std::vector<int> labels = labelPoints(cloud.points.size(), tp);
     detail::DisjointSets sets(tp.size());
     // Neighbouring points of a sparse cloud (a voxel map) lie a spacing apart.
-    const double adjacency = std::max(config.adjacency_m, 1.5 * detail::medianSpacing(cloud));
-    for (const auto& [a, b] : detail::adjacentLabels(cloud, labels, adjacency)) {
+    const double spacing = detail::medianSpacing(cloud);
+    const double adjacency = std::max(config.adjacency_m, 1.5 * spacing);
+    std::vector<std::pair<int, int>> pairs = detail::adjacentLabels(cloud, labels, adjacency);
+    // Coplanar floors a gap apart are one floor too: on a sparse scan region growing leaves a
+    // margin as wide as a normal's neighbourhood unsegmented along every wall, and a storey's
+    // rooms come out as pieces a wall and two margins apart (the grid still keeps them apart
+    // where nothing joins them).
+    {
+      std::vector<int> floor_labels(labels.size(), -1);
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (labels[i] >= 0 && tp[static_cast<std::size_t>(labels[i])].kind == PlaneKind::kFloor) floor_labels[i] = labels[i];
+      }
+      const double gap = std::max(adjacency, config.floor_gap_spacings * spacing);
+      if (gap > adjacency) {
+        for (const auto& pr : detail::adjacentLabels(cloud, floor_labels, 0.5 * gap)) pairs.push_back(pr);
+      }
+    }
+    for (const auto& [a, b] : pairs) {
       const PlaneCandidate& pa = tp[static_cast<std::size_t>(a)];
       const PlaneCandidate& pb = tp[static_cast<std::size_t>(b)];
       if ((pa.kind == PlaneKind::kStair) != (pb.kind == PlaneKind::kStair)) continue;

@@ -99,6 +99,7 @@ std::vector<Binding> bindings() {
   PM_REAL("merge.coplanar_angle_deg", merge.coplanar_angle_deg, 0.0, 45.0, "coplanar planes: normals within this [deg]");
   PM_REAL("merge.coplanar_offset_m", merge.coplanar_offset_m, 0.0, 1.0, "coplanar planes: offsets within this [m]");
   PM_REAL("merge.adjacency_m", merge.adjacency_m, 0.01, 5.0, "coplanar planes whose points come this close are merged [m]");
+  PM_REAL("merge.floor_gap_spacings", merge.floor_gap_spacings, 0.0, 1000.0, "coplanar floors are also merged across a gap of up to this many median point spacings: on a sparse scan a storey's rooms come out as pieces a wall and two unsegmented margins apart");
   PM_REAL("merge.max_slab_thickness_m", merge.max_slab_thickness_m, 0.0, 5.0, "a plane with a parallel plane at most this far above ... [m]");
   PM_REAL("merge.thickness_cover", merge.thickness_cover, 0.0, 1.0, "... covering this fraction of it is a slab's underside and dropped");
   PM_REAL("ceilings.contact_min_m", ceilings.contact_min_m, 0.0, 1.0, "obstacle points at least this far off a level plane ... [m]");
@@ -114,6 +115,7 @@ std::vector<Binding> bindings() {
   PM_REAL("connect.seam_height_tol_m", connect.seam_height_tol_m, 0.0, 1.0, "... join along the seam where their points meet, if their heights there differ by at most this on average [m]");
   PM_REAL("grid.resolution_m", grid.resolution_m, 0.01, 2.0, "grid cell size [m]");
   PM_INT("grid.fill_holes_cells", grid.fill_holes_cells, 0, 20, "morphological closing radius for the Safe mask, at least [cells]");
+  PM_REAL("grid.sparse_occupancy", grid.sparse_occupancy, 0.0, 1.0, "a plane is sparse when fewer than this fraction of the cells next to its points hold points themselves (a scan of a few points per m^2, or a voxel map coarser than the grid) ...");
   PM_REAL("grid.fill_gain_fraction", grid.fill_gain_fraction, 0.0, 1.0, "... grown a cell at a time while each step makes more than this fraction of the plane Safe: on a sparse scan (a few points per m^2) the gaps between points are several cells wide, on a dense one the first step gains nothing (0: grow to max_fill_m)");
   PM_REAL("grid.max_fill_m", grid.max_fill_m, 0.0, 10.0, "... up to this radius [m]");
   PM_REAL("grid.overlap_depth_m", grid.overlap_depth_m, 0.0, 20.0, "Overlap is marked this far past a connection line [m]");

@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -45,6 +46,48 @@ std::vector<int> nearestNeighbours(const Cloud::ConstPtr& cloud, int k, std::vec
   return out;
 }
 
+/// PCL's voxel grid, in tiles of whole voxels where the cloud spans more voxels than its
+/// 32-bit voxel index holds (a campus at 5 cm): the voxels are the same as one grid's; tiles
+/// in order of x, then y.
+void voxelDownsample(const Cloud::Ptr& cloud, float leaf, Cloud* out) {
+  Eigen::Vector4f lo, hi;
+  pcl::getMinMax3D(*cloud, lo, hi);
+  const Eigen::Array4d cells = ((hi - lo).cast<double>() / leaf).array() + 1.0;
+  constexpr double kMaxVoxels = 1.5e9;  // below PCL's limit of 2^31 - 1, with room for rounding
+  pcl::VoxelGrid<pcl::PointXYZ> voxel;
+  voxel.setLeafSize(leaf, leaf, leaf);
+  if (cells[0] * cells[1] * cells[2] <= kMaxVoxels) {
+    voxel.setInputCloud(cloud);
+    voxel.filter(*out);
+    return;
+  }
+  // Square tiles in x and y, as large as the voxel budget allows with the whole height.
+  const long side = std::max(1L, static_cast<long>(std::sqrt(kMaxVoxels / cells[2])) - 2);
+  const long x0 = static_cast<long>(std::floor(lo.x() / leaf)), y0 = static_cast<long>(std::floor(lo.y() / leaf));
+  const long nx = static_cast<long>(cells[0]) / side + 1, ny = static_cast<long>(cells[1]) / side + 1;
+  std::vector<Cloud::Ptr> tiles(static_cast<std::size_t>(nx * ny));
+  for (const pcl::PointXYZ& p : cloud->points) {
+    const long tx = std::clamp((static_cast<long>(std::floor(p.x / leaf)) - x0) / side, 0L, nx - 1);
+    const long ty = std::clamp((static_cast<long>(std::floor(p.y / leaf)) - y0) / side, 0L, ny - 1);
+    Cloud::Ptr& t = tiles[static_cast<std::size_t>(tx * ny + ty)];
+    if (!t) t = pcl::make_shared<Cloud>();
+    t->points.push_back(p);
+  }
+  out->points.clear();
+  for (Cloud::Ptr& tile : tiles) {
+    if (!tile) continue;
+    tile->width = static_cast<std::uint32_t>(tile->points.size());
+    tile->height = 1;
+    Cloud down;
+    voxel.setInputCloud(tile);
+    voxel.filter(down);
+    out->points.insert(out->points.end(), down.points.begin(), down.points.end());
+    tile.reset();
+  }
+  out->width = static_cast<std::uint32_t>(out->points.size());
+  out->height = 1;
+}
+
 }  // namespace
 
 Status preanalyse(const PointCloud& in, const PreanalyseConfig& config, AnalysedCloud* out) {
@@ -55,20 +98,8 @@ Status preanalyse(const PointCloud& in, const PreanalyseConfig& config, Analysed
   cloud->width = static_cast<std::uint32_t>(cloud->points.size());
   cloud->height = 1;
 
-  // PCL's voxel grid indexes voxels with 32-bit integers: check the extent first.
-  Eigen::Vector4f lo, hi;
-  pcl::getMinMax3D(*cloud, lo, hi);
-  const Eigen::Array4f cells = ((hi - lo) / static_cast<float>(config.voxel_size_m)).array() + 1.0f;
-  if (cells[0] * cells[1] * cells[2] > 2.0e9f) {
-    return Status(StatusCode::kInvalidArgument, "preanalyse: cloud extent is too large for voxel_size_m = " +
-                                                    std::to_string(config.voxel_size_m));
-  }
   auto down = pcl::make_shared<Cloud>();
-  pcl::VoxelGrid<pcl::PointXYZ> voxel;
-  voxel.setInputCloud(cloud);
-  const float leaf = static_cast<float>(config.voxel_size_m);
-  voxel.setLeafSize(leaf, leaf, leaf);
-  voxel.filter(*down);
+  voxelDownsample(cloud, static_cast<float>(config.voxel_size_m), down.get());
   cloud.reset();
 
   // Statistical outlier removal: mean distance to the k nearest, beyond mean + s * stddev.

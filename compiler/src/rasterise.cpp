@@ -33,27 +33,41 @@ cv::Mat closed(const cv::Mat& observed, int r) {
   return out;
 }
 
-/// The closing radius that follows the scan's own gaps: starting from fill_holes_cells, it
-/// grows a cell at a time while each step still makes more than fill_gain_fraction of the
-/// plane's cells Safe (on a sparse scan the gaps between points are several cells wide; on a
-/// dense one or a voxel map the first step gains nothing), up to max_fill_m.
+/// The closing radius that follows the scan's own gaps, on a sparse scan (fewer than
+/// sparse_occupancy of the cells next to an observed cell observed). How much of the plane a closing makes
+/// Safe, against its radius, is an S: flat while the radius is below the typical gap between
+/// points, steep once it reaches it, flat again once the gaps are filled. If some step of one
+/// cell makes more than fill_gain_fraction of the plane Safe (a sparse scan: the gaps are
+/// several cells wide), the radius is the first after the steepest step where a step gains
+/// less than that; otherwise (a dense scan, a voxel map: the first closing fills the gaps)
+/// fill_holes_cells. At most max_fill_m.
 int closingRadius(const cv::Mat& observed, const cv::Mat& inside, const GridConfig& config) {
+  // Dense: most cells next to an observed cell are observed too; then the first closing is it.
+  {
+    cv::Mat around;
+    cv::dilate(observed, around, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+    const int near = cv::countNonZero(around), seen = cv::countNonZero(observed);
+    if (near == 0 || seen >= config.sparse_occupancy * near) return config.fill_holes_cells;
+  }
   const double hull = std::max(1, cv::countNonZero(inside));
   auto coverage = [&](int r) {
     cv::Mat c;
     cv::bitwise_and(closed(observed, r), inside, c);
     return cv::countNonZero(c);
   };
-  int r = config.fill_holes_cells;
-  const int max_r = std::max(r, static_cast<int>(config.max_fill_m / config.resolution_m));
-  int have = coverage(r);
-  while (r < max_r) {
-    const int next = coverage(r + 1);
-    if (next - have < config.fill_gain_fraction * hull) break;
-    ++r;
-    have = next;
+  const int base = config.fill_holes_cells;
+  const int max_r = std::max(base, static_cast<int>(config.max_fill_m / config.resolution_m));
+  const double threshold = config.fill_gain_fraction * hull;
+  std::vector<int> cover{coverage(base)};
+  int steepest = -1;
+  double steepest_gain = threshold;
+  for (int r = base + 1; r <= max_r; ++r) {
+    cover.push_back(coverage(r));
+    const double gain = cover.back() - cover[cover.size() - 2];
+    if (gain > steepest_gain) steepest_gain = gain, steepest = r;
+    if (steepest >= 0 && gain < threshold) return r - 1;  // the curve has flattened again
   }
-  return r;
+  return steepest >= 0 ? max_r : base;
 }
 
 }  // namespace

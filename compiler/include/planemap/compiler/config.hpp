@@ -82,6 +82,7 @@ struct MergeConfig {
   double coplanar_angle_deg = 5.0;    ///< planes whose normals differ less than this ...
   double coplanar_offset_m = 0.06;    ///< ... and whose offsets differ less than this ...
   double adjacency_m = 0.15;          ///< ... and whose points come this close, are merged [m]
+  double floor_gap_spacings = 12.0;   ///< coplanar floors are merged across gaps up to this many point spacings (a sparse storey's rooms)
   double max_slab_thickness_m = 0.45; ///< a plane with another this close above it ...
   double thickness_cover = 0.5;       ///< ... covering this fraction of it, is a slab's underside
 };
@@ -110,7 +111,8 @@ struct ConnectConfig {
 struct GridConfig {
   double resolution_m = 0.1;          ///< cell size [m]
   int fill_holes_cells = 1;           ///< morphological closing radius for the Safe mask, at least [cells]
-  double fill_gain_fraction = 0.02;   ///< ... grown a cell at a time while each step makes this fraction of the plane more Safe (sparse scans)
+  double sparse_occupancy = 0.3;      ///< a plane is sparse where fewer than this fraction of the cells next to its points hold points ...
+  double fill_gain_fraction = 0.02;   ///< ... then its closing grows past the steps that make this fraction of the plane more Safe
   double max_fill_m = 1.0;            ///< ... up to this radius [m]
   double overlap_depth_m = 1.0;       ///< how far past a connection line Overlap is marked [m]
   double line_fill_m = 0.6;           ///< Unknown cells this close to a line on the plane's own side become Safe [m]
