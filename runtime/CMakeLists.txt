@@ -15,6 +15,8 @@ planemap_add_library(runtime SHARED SOURCES
   src/trajectory.cpp
   src/trajectory_check.cpp
   src/ms_problem.cpp
+  src/ms_problem_eval.cpp
+  src/ms_problem_hessian.cpp
   src/condensed_kkt.cpp
   src/condensed_aug_solver.cpp
   src/ipopt_solve.cpp

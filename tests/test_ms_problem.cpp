@@ -124,9 +124,12 @@ std::vector<double> lagrangianGradient(const MsProblem& p, const std::vector<dou
   return grad;
 }
 
-// The exact Hessian (differences of the analytic gradients per segment) against central
-// differences of the whole Lagrangian gradient; the convexified one is positive
-// semidefinite and equal to it where the exact one already is.
+// The analytic Hessian (durations included) against central differences of the whole
+// Lagrangian gradient (step 1e-5: at 1e-6 their rounding alone is 3e-6), to 2e-6 with the
+// clearance rows' multipliers zero, and to 1e-4 with them: their curvature is the ESDF
+// field's, which the Hessian leaves out (a bilinear field of float cells changes its gradient
+// from cell to cell; here by 1e-5). The convexified one is positive semidefinite and equal to
+// it where the exact one already is.
 TEST(MsProblem, HessianMatchesFiniteDifferencesAndConvexifiedIsSemidefinite) {
   Fixture f;
   f.config.convex_hessian = false;
@@ -135,22 +138,27 @@ TEST(MsProblem, HessianMatchesFiniteDifferencesAndConvexifiedIsSemidefinite) {
   const MsProblem convex(f.map, f.spec, f.limits, f.config);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int trial = 0; trial < 3; ++trial) {
+  for (int trial = 0; trial < 6; ++trial) {
     const std::vector<double> x = randomPoint(exact, &rng);
     std::vector<double> lambda(static_cast<std::size_t>(exact.numConstraints()));
     for (double& l : lambda) l = u(rng);
+    const bool with_clearance = trial % 2 == 1;
+    if (!with_clearance)
+      for (int r = 0; r < exact.numConstraints(); ++r)
+        if (exact.rowKind(r) == MsProblem::RowKind::kEsdf) lambda[static_cast<std::size_t>(r)] = 0.0;
+    const double tol = with_clearance ? 1e-4 : 2e-6;
     const double sigma = 0.7;
     const Eigen::MatrixXd H = denseHessian(exact, x, sigma, lambda);
     for (std::size_t i = 0; i < x.size(); ++i) {
-      const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
+      const double h = 1e-5 * std::max(1.0, std::abs(x[i]));
       std::vector<double> a = x, b = x;
       a[i] += h;
       b[i] -= h;
       const std::vector<double> ga = lagrangianGradient(exact, a, sigma, lambda), gb = lagrangianGradient(exact, b, sigma, lambda);
       for (std::size_t j = 0; j < x.size(); ++j) {
         const double fd = (ga[j] - gb[j]) / (2 * h);
-        ASSERT_NEAR(H(static_cast<int>(j), static_cast<int>(i)), fd, 1e-4 * std::max(1.0, std::abs(fd)))
-            << "entry " << j << ", " << i;
+        ASSERT_NEAR(H(static_cast<int>(j), static_cast<int>(i)), fd, tol * std::max(1.0, std::abs(fd)))
+            << "entry " << j << ", " << i << (with_clearance ? " (clearance rows on)" : "");
       }
     }
     const Eigen::MatrixXd C = denseHessian(convex, x, sigma, lambda);

@@ -68,8 +68,7 @@ const std::vector<Binding>& bindings() {
     PM_REAL("optimizer.constraint_tolerance", optimizer.constraint_tolerance, 1e-12, 1.0, "Ipopt constr_viol_tol (shooting residuals in m)");
     PM_INT("optimizer.lbfgs_history", optimizer.lbfgs_history, 1, 100, "limited-memory Hessian history");
     PM_BOOL("optimizer.convex_hessian", optimizer.convex_hessian, "each segment's Hessian block with its negative eigenvalues flipped, so that Ipopt needs no inertia correction; false: the plain Hessian");
-    PM_BOOL("optimizer.central_differences", optimizer.central_differences, "the Hessian's duration rows and columns (the only differenced part) by central differences of the analytic gradients (3 gradient evaluations per segment instead of 2); false: forward differences");
-    PM_BOOL("optimizer.exact_hessian", optimizer.exact_hessian, "Newton steps with the Hessian (analytic in the Hermite data, differenced in the durations); false: limited-memory BFGS");
+    PM_BOOL("optimizer.exact_hessian", optimizer.exact_hessian, "Newton steps with the analytic Hessian of the Lagrangian; false: limited-memory BFGS");
     PM_BOOL("optimizer.condensed_kkt", optimizer.condensed_kkt, "Ipopt's KKT systems condensed (slack and inequality rows eliminated) and factorised without pivoting in the trajectory's time order, MUMPS for any matrix where that fails; false: MUMPS for every system");
     PM_REAL("optimizer.kkt_pivot_tolerance", optimizer.kkt_pivot_tolerance, 0.0, 1e30, "a pivot of the condensed factorisation below this fraction of its row's largest entry fails it, and MUMPS factorises that matrix");
     PM_BOOL("optimizer.print_ipopt", optimizer.print_ipopt, "print Ipopt's own log");

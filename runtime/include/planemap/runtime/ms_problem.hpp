@@ -16,6 +16,7 @@
 //   acceleration:     |s̈| / a_max ≤ 1                              at every node
 //   stair (≤ 1):      sin²φ / sin²θ_s                              at every node on a stair plane
 // Objective: Σ_k ∫ W_θ θ⃛² + W_s s⃛² dt + ε_T Σ_k T_k.
+#include <memory>
 #include <vector>
 
 #include "planemap/common/map.hpp"
@@ -23,6 +24,9 @@
 #include "planemap/runtime/trajectory.hpp"
 
 namespace planemap::runtime {
+
+/// The most Simpson intervals per segment (optimizer.simpson_intervals).
+inline constexpr int kMaxSimpsonIntervals = 64;
 
 /// What the search hands the optimiser.
 struct MsProblemSpec {
@@ -39,7 +43,10 @@ struct MsProblemSpec {
 
 class MsProblem {
  public:
+  /// One thread at a time: the evaluations share scratch space (so that they allocate nothing).
   MsProblem(const Map& map, MsProblemSpec spec, const RobotLimits& limits, const OptimizerConfig& config);
+  ~MsProblem();
+  MsProblem(MsProblem&&) noexcept;
 
   int numVariables() const { return num_vars_; }
   int numConstraints() const { return static_cast<int>(rows_.size()); }
@@ -53,10 +60,9 @@ class MsProblem {
   void constraints(const double* x, double* g, double* jacobian_values) const;
   void jacobianStructure(int* rows, int* cols) const;
   /// Hessian of the Lagrangian σ f + Σ λ_r g_r, lower triangle, one dense block per segment
-  /// (blocks overlap at shared knots; Ipopt sums duplicate entries). Analytic in the Hermite
-  /// data (the node quantities are linear in them for a fixed duration); the duration's row
-  /// and column are forward differences of the analytic gradients (central ones with
-  /// optimizer.central_differences).
+  /// over its 13 dynamics variables (blocks overlap at shared knots; Ipopt sums duplicate
+  /// entries). Analytic: every node quantity is linear in the segment's Hermite data with
+  /// coefficients that are powers of its duration.
   int numHessianNonzeros() const { return static_cast<int>(hess_rows_.size()); }
   void hessianStructure(int* rows, int* cols) const;
   void hessianValues(const double* x, double sigma, const double* lambda, double* values) const;
@@ -113,22 +119,17 @@ class MsProblem {
 
   Vec2 evalPos(const PosRef& ref, const double* x) const;
   void buildHessianStructure();
-  /// Fills the node quantities of segment k; returns them for the rows.
-  struct NodeEval;
-  void evalSegment(const double* x, int k, std::vector<NodeEval>* nodes) const;
+  struct NodeEval;  // ms_nodes.hpp
+  struct Scratch;
+  /// Fills the node quantities of segment k (simpson_intervals + 1 of them).
+  void evalSegment(const double* x, int k, NodeEval* nodes) const;
   void evalRow(const Row& row, const NodeEval& node, const Vec2& start, const Vec2& end, double* value,
                double* grad, const Vec2* frozen_esdf_gradient) const;
   /// Segment k's share of the objective and its gradient over the 13 dynamics variables.
   double segmentObjective(const double* x, int k, double* grad13) const;
-  /// The Lagrangian's second derivatives in (θ, v) at each node of segment k (the node
-  /// quantities it is nonlinear in for a fixed duration), for the nodes from evalSegment.
-  void nodeCurvatures(const double* x, int k, const double* lambda, const std::vector<Vec2>& frozen_esdf_gradients,
-                      const std::vector<NodeEval>& nodes,
-                      std::vector<Eigen::Matrix2d, Eigen::aligned_allocator<Eigen::Matrix2d>>* out) const;
-  /// σ ∇f + Σ λ_r ∇g_r over segment k's local variables, from its nodes at x (evalSegment).
-  void segmentLagrangianGradient(const double* x, int k, double sigma, const double* lambda,
-                                 const std::vector<Vec2>* frozen_esdf_gradients, const std::vector<NodeEval>& nodes,
-                                 double* out) const;
+  /// Segment k's 13×13 block of the Hessian of the Lagrangian (row-major), from its nodes at x.
+  void segmentHessian(const double* x, int k, double sigma, const double* lambda, const NodeEval* nodes,
+                      double* block) const;
 
   const Map& map_;
   MsProblemSpec spec_;
@@ -145,6 +146,7 @@ class MsProblem {
   std::vector<int> hess_rows_, hess_cols_;
   /// Per Simpson node i, rows 3i + m with row · (τ-data) = d^m p/dτ^m at τ = i/N.
   std::vector<Eigen::Matrix<double, 6, 1>, Eigen::aligned_allocator<Eigen::Matrix<double, 6, 1>>> node_rows_;
+  std::unique_ptr<Scratch> scratch_;
 };
 
 }  // namespace planemap::runtime

@@ -49,9 +49,7 @@ struct OptimizerConfig {
   double tolerance = 1e-5;              ///< Ipopt's tol
   double constraint_tolerance = 1e-5;   ///< Ipopt's constr_viol_tol [m, normalised constraints]
   bool convex_hessian = true;           ///< each segment's Hessian block with its negative eigenvalues flipped (positive semidefinite)
-  bool central_differences = false;     ///< the Hessian's duration rows and columns by central differences (3 gradient evaluations per segment); false: forward (2)
-  bool exact_hessian = true;            ///< Newton steps with the Hessian (analytic in the Hermite data,
-                                        ///< differenced in the durations); false: Ipopt's limited-memory approximation
+  bool exact_hessian = true;            ///< Newton steps with the analytic Hessian; false: Ipopt's limited-memory approximation
   int lbfgs_history = 6;                ///< limited-memory Hessian history
   bool condensed_kkt = true;            ///< Ipopt's KKT systems condensed and factorised without pivoting in
                                         ///< time order (MUMPS where that fails); false: MUMPS for all
