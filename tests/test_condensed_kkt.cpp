@@ -317,6 +317,31 @@ TEST(CondensedKkt, ZeroPivotsAreReported) {
   EXPECT_EQ(bad.factor(v3), CondensedKkt::Factor::kBadValues);
 }
 
+// Ipopt's first systems have W = 0; the real W then comes with its own pattern, which setW
+// maps into the envelope the Jacobian spans without a new analysis (the factor is the same as
+// analysing with W from the start), and refuses when an entry lies outside it.
+TEST(CondensedKkt, SetWMapsIntoTheEnvelopeOrRefuses) {
+  std::mt19937 rng(17);
+  System s = realSystem(&rng);
+  KktPattern without_w = s.pattern;
+  without_w.w_row.clear();
+  without_w.w_col.clear();
+  CondensedKkt late, early;
+  late.analyse(without_w);
+  early.analyse(s.pattern);
+  ASSERT_TRUE(late.setW(s.pattern.w_row, s.pattern.w_col));
+  EXPECT_EQ(late.envelopeSize(), early.envelopeSize());
+  ASSERT_EQ(late.factor(s.values()), CondensedKkt::Factor::kOk);
+  ASSERT_EQ(early.factor(s.values()), CondensedKkt::Factor::kOk);
+  EXPECT_EQ(late.negativeEigenvalues(), early.negativeEigenvalues());
+  EXPECT_LT(solveError(&late, s, s.values(), &rng), 1e-6);
+  // An entry coupling the first and the last variable is far outside a banded envelope.
+  std::vector<int> rows = s.pattern.w_row, cols = s.pattern.w_col;
+  rows.push_back(s.pattern.n - 1);
+  cols.push_back(0);
+  EXPECT_FALSE(late.setW(rows, cols));
+}
+
 // Ordered in time, the envelope of a chain of segments grows linearly with the chain.
 TEST(CondensedKkt, EnvelopeIsBandedInTime) {
   testing::MsFixture f;

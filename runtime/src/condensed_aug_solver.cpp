@@ -73,6 +73,21 @@ bool CondensedAugSystemSolver::ensurePattern(const Ipopt::SymMatrix* W, Number W
   const void* jd_space = GetRawPtr(J_d.OwnerSpace());
   const bool w_fits = !w_space || (pattern_has_w_ && w_space == w_space_ && w_nnz == w_nnz_);
   if (analysed_ && jc_space == jc_space_ && jd_space == jd_space_ && w_fits) return w_space != nullptr;
+  if (analysed_ && jc_space == jc_space_ && jd_space == jd_space_) {
+    // W's pattern is new (W is zero in Ipopt's first systems): its entries usually lie within
+    // the envelope the Jacobian's rows already span (a segment's Hessian block couples what its
+    // constraint rows do), and then no new analysis is needed.
+    std::vector<int> rows, cols;
+    pattern(*W, w_nnz, &rows, &cols);
+    if (kkt_.setW(rows, cols)) {
+      pattern_has_w_ = true;
+      w_space_ = w_space;
+      w_nnz_ = w_nnz;
+      factored_ = false;
+      tags_ = Tags{};
+      return true;
+    }
+  }
   KktPattern p;
   p.n = n;
   p.m_c = J_c.NRows();

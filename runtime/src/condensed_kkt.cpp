@@ -1,7 +1,10 @@
 #include "planemap/runtime/condensed_kkt.hpp"
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 
@@ -10,28 +13,86 @@ namespace {
 
 std::size_t u(int i) { return static_cast<std::size_t>(i); }
 
-/// Rows of a triplet list grouped (CSR over the distinct columns of each row): `begin` per row,
-/// the distinct `cols`, and for each triplet the slot it sums into.
+/// Rows of a triplet list grouped (CSR over the distinct columns of each row, in increasing
+/// order): `begin` per row, the distinct `cols`, and for each triplet the slot it sums into.
 void compress(int rows, const std::vector<int>& row, const std::vector<int>& col, std::vector<int>* begin,
               std::vector<int>* cols, std::vector<int>* slot) {
-  std::vector<int> by_row(row.size());
-  std::iota(by_row.begin(), by_row.end(), 0);
-  std::stable_sort(by_row.begin(), by_row.end(), [&](int a, int b) {
-    return row[u(a)] != row[u(b)] ? row[u(a)] < row[u(b)] : col[u(a)] < col[u(b)];
-  });
+  std::vector<int> count(u(rows) + 1, 0), by_row(row.size());
+  for (int r : row) ++count[u(r) + 1];
+  for (int r = 0; r < rows; ++r) count[u(r) + 1] += count[u(r)];
+  {
+    std::vector<int> next(count.begin(), count.end() - 1);
+    for (std::size_t t = 0; t < row.size(); ++t) by_row[u(next[u(row[t])]++)] = static_cast<int>(t);
+  }
   begin->assign(u(rows) + 1, 0);
   cols->clear();
   slot->assign(row.size(), -1);
-  int r = -1;
-  for (int t : by_row) {
-    while (r < row[u(t)]) (*begin)[u(++r)] = static_cast<int>(cols->size());
-    if (cols->size() == u((*begin)[u(r)]) || cols->back() != col[u(t)]) cols->push_back(col[u(t)]);
-    (*slot)[u(t)] = static_cast<int>(cols->size()) - 1;
+  for (int r = 0; r < rows; ++r) {
+    auto first = by_row.begin() + count[u(r)], last = by_row.begin() + count[u(r) + 1];
+    std::sort(first, last, [&](int a, int b) { return col[u(a)] != col[u(b)] ? col[u(a)] < col[u(b)] : a < b; });
+    (*begin)[u(r)] = static_cast<int>(cols->size());
+    for (auto it = first; it != last; ++it) {
+      if (cols->size() == u((*begin)[u(r)]) || cols->back() != col[u(*it)]) cols->push_back(col[u(*it)]);
+      (*slot)[u(*it)] = static_cast<int>(cols->size()) - 1;
+    }
   }
-  while (r < rows) (*begin)[u(++r)] = static_cast<int>(cols->size());
+  (*begin)[u(rows)] = static_cast<int>(cols->size());
 }
 
 }  // namespace
+
+void CondensedKkt::buildGroups(const std::vector<int>& begin, const std::vector<int>& cols, int rows, Groups* g) {
+  std::map<std::vector<int>, int> id;
+  std::vector<int> group_of(u(rows));
+  std::vector<std::vector<int>> members;
+  g->cols.clear();
+  g->col_begin.assign(1, 0);
+  for (int r = 0; r < rows; ++r) {
+    std::vector<int> key(cols.begin() + begin[u(r)], cols.begin() + begin[u(r) + 1]);
+    auto [it, fresh] = id.emplace(key, static_cast<int>(members.size()));
+    if (fresh) {
+      members.emplace_back();
+      g->cols.insert(g->cols.end(), key.begin(), key.end());
+      g->col_begin.push_back(static_cast<int>(g->cols.size()));
+    }
+    members[u(it->second)].push_back(r);
+  }
+  g->row_begin.assign(1, 0);
+  g->rows.clear();
+  for (const std::vector<int>& m : members) {
+    g->rows.insert(g->rows.end(), m.begin(), m.end());
+    g->row_begin.push_back(static_cast<int>(g->rows.size()));
+  }
+}
+
+void CondensedKkt::addOuterProducts(const Groups& g, const std::vector<int>& begin, const std::vector<double>& values,
+                                    const std::vector<double>& weight) {
+  // Per group of rows with the same columns: the rows gathered into X (R × p), then
+  // B = Xᵀ diag(w) X as one small matrix product (Eigen's kernel), its upper triangle into the
+  // envelope once.
+  using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  for (std::size_t k = 0; k + 1 < g.col_begin.size(); ++k) {
+    const int p = g.col_begin[k + 1] - g.col_begin[k];
+    int R = 0;
+    double* X = gather_.data();
+    double* WX = gather_w_.data();
+    for (int i = g.row_begin[k]; i < g.row_begin[k + 1]; ++i) {
+      const int r = g.rows[u(i)];
+      const double w = weight[u(r)];
+      if (w == 0.0) continue;
+      const double* x = &values[u(begin[u(r)])];
+      for (int a = 0; a < p; ++a) X[R * p + a] = x[a], WX[R * p + a] = w * x[a];
+      ++R;
+    }
+    if (R == 0) continue;
+    Eigen::Map<const RowMat> Xm(X, R, p), WXm(WX, R, p);
+    Eigen::Map<Eigen::MatrixXd> B(block_.data(), p, p);
+    B.noalias() = Xm.transpose() * WXm;
+    const int* at = &g.pair_at[u(g.pair_begin[k])];
+    for (int a = 0, q = 0; a < p; ++a)
+      for (int c = a; c < p; ++c, ++q) a_[u(at[q])] += B(c, a);
+  }
+}
 
 int CondensedKkt::entryIndex(int row, int col) const {
   if (row < col) std::swap(row, col);
@@ -77,6 +138,11 @@ void CondensedKkt::analyse(const KktPattern& p) {
     for (int r : rows_after[u(i)]) pos_c_[u(r)] = next++;
   }
 
+  jd_pos_.resize(jd_entries_.size());
+  for (std::size_t e = 0; e < jd_entries_.size(); ++e) jd_pos_[e] = pos_x_[u(jd_entries_[e])];
+  jc_pos_.resize(jc_entries_.size());
+  for (std::size_t e = 0; e < jc_entries_.size(); ++e) jc_pos_[e] = pos_x_[u(jc_entries_[e])];
+
   // The envelope: each row from its first nonzero (lower triangle) to its diagonal.
   first_.resize(u(N));
   std::iota(first_.begin(), first_.end(), 0);
@@ -85,13 +151,12 @@ void CondensedKkt::analyse(const KktPattern& p) {
     first_[u(a)] = std::min(first_[u(a)], b);
   };
   for (std::size_t t = 0; t < p.w_row.size(); ++t) touch(pos_x_[u(p.w_row[t])], pos_x_[u(p.w_col[t])]);
-  auto pairs = [&](const std::vector<int>& begin, const std::vector<int>& cols, int rows, auto&& f) {
-    for (int r = 0; r < rows; ++r)
-      for (int a = begin[u(r)]; a < begin[u(r) + 1]; ++a)
-        for (int b = a; b < begin[u(r) + 1]; ++b) f(r, a, b, pos_x_[u(cols[u(a)])], pos_x_[u(cols[u(b)])]);
-  };
-  pairs(jd_begin_, jd_entries_, p.m_d, [&](int, int, int, int pa, int pb) { touch(pa, pb); });
-  pairs(jc_begin_, jc_entries_, mc, [&](int, int, int, int pa, int pb) { touch(pa, pb); });
+  buildGroups(jd_begin_, jd_entries_, p.m_d, &jd_groups_);
+  buildGroups(jc_begin_, jc_entries_, mc, &jc_groups_);
+  for (const Groups* g : {&jd_groups_, &jc_groups_})
+    for (std::size_t k = 0; k + 1 < g->col_begin.size(); ++k)
+      for (int a = g->col_begin[k]; a < g->col_begin[k + 1]; ++a)
+        for (int b = a; b < g->col_begin[k + 1]; ++b) touch(pos_x_[u(g->cols[u(a)])], pos_x_[u(g->cols[u(b)])]);
   for (int r = 0; r < mc; ++r)
     for (int e = jc_begin_[u(r)]; e < jc_begin_[u(r) + 1]; ++e) touch(pos_c_[u(r)], pos_x_[u(jc_entries_[u(e)])]);
   offset_.assign(u(N) + 1, 0);
@@ -107,10 +172,23 @@ void CondensedKkt::analyse(const KktPattern& p) {
   for (int i = 0; i < n; ++i) diag_x_[u(i)] = entryIndex(pos_x_[u(i)], pos_x_[u(i)]);
   diag_c_.resize(u(mc));
   for (int r = 0; r < mc; ++r) diag_c_[u(r)] = entryIndex(pos_c_[u(r)], pos_c_[u(r)]);
-  jd_pair_at_.clear();
-  pairs(jd_begin_, jd_entries_, p.m_d, [&](int, int, int, int pa, int pb) { jd_pair_at_.push_back(entryIndex(pa, pb)); });
-  jc_pair_at_.clear();
-  pairs(jc_begin_, jc_entries_, mc, [&](int, int, int, int pa, int pb) { jc_pair_at_.push_back(entryIndex(pa, pb)); });
+  std::size_t most = 0, most_rows = 0;
+  for (Groups* g : {&jd_groups_, &jc_groups_}) {
+    g->pair_at.clear();
+    g->pair_begin.assign(1, 0);
+    for (std::size_t k = 0; k + 1 < g->col_begin.size(); ++k) {
+      for (int a = g->col_begin[k]; a < g->col_begin[k + 1]; ++a)
+        for (int b = a; b < g->col_begin[k + 1]; ++b)
+          g->pair_at.push_back(entryIndex(pos_x_[u(g->cols[u(a)])], pos_x_[u(g->cols[u(b)])]));
+      g->pair_begin.push_back(static_cast<int>(g->pair_at.size()));
+      const std::size_t cols = static_cast<std::size_t>(g->col_begin[k + 1] - g->col_begin[k]);
+      most = std::max(most, cols);
+      most_rows = std::max(most_rows, cols * static_cast<std::size_t>(g->row_begin[k + 1] - g->row_begin[k]));
+    }
+  }
+  block_.assign(most * most, 0.0);
+  gather_.assign(most_rows, 0.0);
+  gather_w_.assign(most_rows, 0.0);
   jc_at_.resize(jc_entries_.size());
   for (int r = 0; r < mc; ++r)
     for (int e = jc_begin_[u(r)]; e < jc_begin_[u(r) + 1]; ++e)
@@ -128,11 +206,27 @@ void CondensedKkt::analyse(const KktPattern& p) {
   tau_.assign(u(p.m_d), 0.0);
   e_d_.assign(u(p.m_d), 0.0);
   ec_.assign(u(mc), 0.0);
+  kappa_.assign(u(mc), 0.0);
   jc_v_.assign(jc_entries_.size(), 0.0);
   jd_v_.assign(jd_entries_.size(), 0.0);
-  xs_.assign(u(n), 0.0);
   jdx_.assign(u(p.m_d), 0.0);
   neg_d_ = 0;
+}
+
+bool CondensedKkt::setW(const std::vector<int>& w_row, const std::vector<int>& w_col) {
+  if (w_row.size() != w_col.size()) return false;
+  std::vector<int> at(w_row.size());
+  for (std::size_t t = 0; t < w_row.size(); ++t) {
+    if (w_row[t] < 0 || w_row[t] >= pattern_.n || w_col[t] < 0 || w_col[t] >= pattern_.n) return false;
+    int a = pos_x_[u(w_row[t])], b = pos_x_[u(w_col[t])];
+    if (a < b) std::swap(a, b);
+    if (b < first_[u(a)]) return false;  // outside the envelope
+    at[t] = entryIndex(a, b);
+  }
+  w_at_ = std::move(at);
+  pattern_.w_row = w_row;
+  pattern_.w_col = w_col;
+  return true;
 }
 
 CondensedKkt::Factor CondensedKkt::factor(const KktValues& v) {
@@ -146,7 +240,6 @@ CondensedKkt::Factor CondensedKkt::factor(const KktValues& v) {
   std::fill(jd_v_.begin(), jd_v_.end(), 0.0);
   if (v.jd)
     for (std::size_t t = 0; t < jd_slot_.size(); ++t) jd_v_[u(jd_slot_[t])] += v.jd[t];
-  std::size_t pair = 0;
   for (int r = 0; r < p.m_d; ++r) {
     const double sig = (v.d_s ? v.d_s[r] : 0.0) + v.delta_s;
     const double e = (v.d_d ? v.d_d[r] : 0.0) - v.delta_d;
@@ -155,12 +248,8 @@ CondensedKkt::Factor CondensedKkt::factor(const KktValues& v) {
     tau_[u(r)] = 1.0 / den;
     sigma_[u(r)] = sig / den;
     e_d_[u(r)] = e;
-    const int b0 = jd_begin_[u(r)], b1 = jd_begin_[u(r) + 1];
-    const double s = sigma_[u(r)];
-    for (int a = b0; a < b1; ++a)
-      for (int b = a; b < b1; ++b, ++pair)
-        if (s != 0.0) a_[u(jd_pair_at_[pair])] += s * jd_v_[u(a)] * jd_v_[u(b)];
   }
+  addOuterProducts(jd_groups_, jd_begin_, jd_v_, sigma_);
   // The congruence's weight from the typical (median) scales of H's diagonal and of J_c's rows,
   // capped so that 1 + α E_c stays ≥ 1/2 (the restoration phase's E_c is not small): a large α
   // makes the equality rows' pivots cancel.
@@ -190,18 +279,15 @@ CondensedKkt::Factor CondensedKkt::factor(const KktValues& v) {
   const double j_typ = median(work_.data(), work_.data() + nj);
   alpha_ = j_typ > 0.0 ? config_.congruence_weight * (h_typ > 0.0 ? h_typ : 1.0) / j_typ : 0.0;
   if (e_max > 0.0) alpha_ = std::min(alpha_, 0.5 / e_max);
-  pair = 0;
   for (int r = 0; r < mc; ++r) {
     const double e = (v.d_c ? v.d_c[r] : 0.0) - v.delta_c;
     ec_[u(r)] = e;
-    const double k2 = 2.0 * alpha_ + alpha_ * alpha_ * e, k1 = 1.0 + alpha_ * e;
-    const int b0 = jc_begin_[u(r)], b1 = jc_begin_[u(r) + 1];
-    for (int a = b0; a < b1; ++a) {
-      a_[u(jc_at_[u(a)])] += k1 * jc_v_[u(a)];
-      for (int b = a; b < b1; ++b, ++pair) a_[u(jc_pair_at_[pair])] += k2 * jc_v_[u(a)] * jc_v_[u(b)];
-    }
+    kappa_[u(r)] = 2.0 * alpha_ + alpha_ * alpha_ * e;
+    const double k1 = 1.0 + alpha_ * e;
+    for (int a = jc_begin_[u(r)]; a < jc_begin_[u(r) + 1]; ++a) a_[u(jc_at_[u(a)])] += k1 * jc_v_[u(a)];
     a_[u(diag_c_[u(r)])] += e;
   }
+  addOuterProducts(jc_groups_, jc_begin_, jc_v_, kappa_);
   // Row scales (for the pivot test and the residual's norm).
   std::fill(row_max_.begin(), row_max_.end(), 0.0);
   std::fill(row_sum_.begin(), row_sum_.end(), 0.0);
@@ -287,12 +373,12 @@ bool CondensedKkt::solve(const double* r_x, const double* r_s, const double* r_c
   for (int i = 0; i < n; ++i) rhs_[u(pos_x_[u(i)])] = r_x[i];
   for (int r = 0; r < p.m_d; ++r) {
     const double coef = sigma_[u(r)] * r_d[r] + tau_[u(r)] * r_s[r];
-    for (int e = jd_begin_[u(r)]; e < jd_begin_[u(r) + 1]; ++e) rhs_[u(pos_x_[u(jd_entries_[u(e)])])] += jd_v_[u(e)] * coef;
+    for (int e = jd_begin_[u(r)]; e < jd_begin_[u(r) + 1]; ++e) rhs_[u(jd_pos_[u(e)])] += jd_v_[u(e)] * coef;
   }
   for (int r = 0; r < mc; ++r) {
     rhs_[u(pos_c_[u(r)])] = r_c[r];
     for (int e = jc_begin_[u(r)]; e < jc_begin_[u(r) + 1]; ++e)
-      rhs_[u(pos_x_[u(jc_entries_[u(e)])])] += alpha_ * jc_v_[u(e)] * r_c[r];
+      rhs_[u(jc_pos_[u(e)])] += alpha_ * jc_v_[u(e)] * r_c[r];
   }
   z_ = rhs_;
   backsolve(&z_);
@@ -319,10 +405,9 @@ bool CondensedKkt::solve(const double* r_x, const double* r_s, const double* r_c
     accurate = std::isfinite(last_residual_) && last_residual_ <= config_.refine_tolerance;
   }
   // Back to the augmented system's unknowns: x = w_x, c = w_c + α J_c x, then d and s.
-  for (int i = 0; i < n; ++i) xs_[u(i)] = z_[u(pos_x_[u(i)])];
   for (int r = 0; r < p.m_d; ++r) {
     double jx = 0.0;
-    for (int e = jd_begin_[u(r)]; e < jd_begin_[u(r) + 1]; ++e) jx += jd_v_[u(e)] * xs_[u(jd_entries_[u(e)])];
+    for (int e = jd_begin_[u(r)]; e < jd_begin_[u(r) + 1]; ++e) jx += jd_v_[u(e)] * z_[u(jd_pos_[u(e)])];
     jdx_[u(r)] = jx;
   }
   for (int r = 0; r < p.m_d; ++r) {
@@ -333,10 +418,10 @@ bool CondensedKkt::solve(const double* r_x, const double* r_s, const double* r_c
   }
   for (int r = 0; r < mc; ++r) {
     double jx = 0.0;
-    for (int e = jc_begin_[u(r)]; e < jc_begin_[u(r) + 1]; ++e) jx += jc_v_[u(e)] * xs_[u(jc_entries_[u(e)])];
+    for (int e = jc_begin_[u(r)]; e < jc_begin_[u(r) + 1]; ++e) jx += jc_v_[u(e)] * z_[u(jc_pos_[u(e)])];
     c[r] = z_[u(pos_c_[u(r)])] + alpha_ * jx;
   }
-  for (int i = 0; i < n; ++i) x[i] = xs_[u(i)];
+  for (int i = 0; i < n; ++i) x[i] = z_[u(pos_x_[u(i)])];
   return accurate;
 }
 

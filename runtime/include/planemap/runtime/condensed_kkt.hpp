@@ -89,6 +89,9 @@ class CondensedKkt {
   /// Builds the envelope and the scatter maps; allocates. Throws std::invalid_argument on an
   /// index out of range.
   void analyse(const KktPattern& pattern);
+  /// Replaces W's pattern without a new analysis; false (nothing changed) when an entry lies
+  /// outside the envelope analyse() built (then analyse again with it).
+  bool setW(const std::vector<int>& w_row, const std::vector<int>& w_col);
   /// Condenses and factorises. kBadValues: a negative Σ, 1 − Σ E_d ≤ 0 or a non-finite entry.
   Factor factor(const KktValues& values);
   /// Negative eigenvalues of the whole augmented system (valid after kOk).
@@ -105,6 +108,15 @@ class CondensedKkt {
   double alpha() const { return alpha_; }
 
  private:
+  struct Groups {  // the rows of a J with the same columns
+    std::vector<int> col_begin, cols;    // per group, its columns (increasing)
+    std::vector<int> row_begin, rows;    // per group, its rows
+    std::vector<int> pair_begin, pair_at;  // per group, the envelope index of each column pair (a ≤ b)
+  };
+  static void buildGroups(const std::vector<int>& begin, const std::vector<int>& cols, int rows, Groups* g);
+  /// a_ += Σ_r weight_r J_rᵀ J_r over the rows of J (values in CSR order of `begin`).
+  void addOuterProducts(const Groups& g, const std::vector<int>& begin, const std::vector<double>& values,
+                        const std::vector<double>& weight);
   int entryIndex(int row, int col) const;  // envelope index of (max, min)
   void multiply(const std::vector<double>& z, std::vector<double>* out) const;  // A z (A = the factored TᵀKT)
   void backsolve(std::vector<double>* z) const;                               // z ← A⁻¹ z with L, D
@@ -119,13 +131,15 @@ class CondensedKkt {
   // columns, `*_entries_`); `*_slot_` sends each triplet to its entry.
   std::vector<int> w_at_, diag_x_, diag_c_, jc_at_;
   std::vector<int> jd_begin_, jd_entries_, jd_slot_;
-  std::vector<int> jd_pair_at_;  // per d row, the envelope index of each entry pair (a ≤ b)
-  std::vector<int> jc_begin_, jc_entries_, jc_slot_, jc_pair_at_;
+  std::vector<int> jc_begin_, jc_entries_, jc_slot_;
+  std::vector<int> jd_pos_, jc_pos_;  // the elimination position of each entry's column
+  Groups jd_groups_, jc_groups_;
+  std::vector<double> block_, gather_, gather_w_;  // a group's outer-product sum and its rows
   // Values kept between factor() and solve().
-  std::vector<double> sigma_, tau_, ec_, jc_v_, jd_v_, e_d_;
+  std::vector<double> sigma_, tau_, ec_, kappa_, jc_v_, jd_v_, e_d_;
   int neg_d_ = 0;
   double alpha_ = 0.0;
-  std::vector<double> rhs_, z_, res_, delta_, work_, xs_, jdx_;
+  std::vector<double> rhs_, z_, res_, delta_, work_, jdx_;
   double a_norm_ = 0.0;
   double last_residual_ = 0.0;
   int refinements_ = 0;
