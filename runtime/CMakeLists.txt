@@ -9,6 +9,8 @@ planemap_add_library(runtime SHARED SOURCES
   src/plan_status.cpp
   src/locate.cpp
   src/graph_search.cpp
+  src/drivable_path.cpp
+  src/initial_guess.cpp
   src/speed_limit.cpp
   src/esdf_lookup.cpp
   src/quintic_hermite.cpp

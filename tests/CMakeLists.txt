@@ -59,6 +59,7 @@ endif()
 if(TARGET planemap_runtime)
   planemap_add_test(test_ms_problem SOURCES test_ms_problem.cpp ms_fixture.cpp LIBS planemap::runtime)
   planemap_add_test(test_condensed_kkt SOURCES test_condensed_kkt.cpp ms_fixture.cpp LIBS planemap::runtime)
+  planemap_add_test(test_drivable_path SOURCES test_drivable_path.cpp LIBS planemap::runtime)
   add_executable(runtime_link_probe runtime_link_probe.cpp)
   target_link_libraries(runtime_link_probe PRIVATE planemap::runtime)
   add_test(NAME runtime_links_no_compiler_libraries
@@ -72,7 +73,9 @@ if(TARGET planemap_runtime)
   if(TARGET planemap_compiler)
     planemap_add_test(test_runtime_search SOURCES test_runtime_search.cpp compiled_scene.cpp
                       LIBS planemap::runtime planemap::compiler planemap_scenes)
-    planemap_add_test(test_runtime_plan SOURCES test_runtime_plan.cpp compiled_scene.cpp
+    planemap_add_test(test_runtime_routes SOURCES test_runtime_routes.cpp compiled_scene.cpp plan_checks.cpp route_scenes.cpp
+                      LIBS planemap::runtime planemap::compiler planemap_scenes)
+    planemap_add_test(test_runtime_plan SOURCES test_runtime_plan.cpp compiled_scene.cpp plan_checks.cpp
                       LIBS planemap::runtime planemap::compiler planemap_scenes)
     add_test(NAME cli_planemap_plan COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plan_cli.sh"
              $<TARGET_FILE:planemap-plan> $<TARGET_FILE:planemapc> $<TARGET_FILE:planemap-scenes>

@@ -13,5 +13,7 @@ struct CompiledScene {
 };
 
 const CompiledScene& compiledScene(const std::string& name);
+/// The same for a scene description of one's own, cached under `name`.
+const CompiledScene& compiledSceneText(const std::string& name, const std::string& yaml_text);
 
 }  // namespace planemap::testing

@@ -4,7 +4,7 @@
 
 #include "planemap/common/geometry.hpp"
 
-namespace planemap::runtime::testing {
+namespace planemap::testing {
 
 PlaneGrid linearGrid(double a, double bx, double by) {
   PlaneGrid g;
@@ -66,4 +66,4 @@ std::vector<double> randomPoint(const MsProblem& p, std::mt19937* rng) {
   return x;
 }
 
-}  // namespace planemap::runtime::testing
+}  // namespace planemap::testing

@@ -7,7 +7,12 @@
 #include "planemap/common/map.hpp"
 #include "planemap/runtime/ms_problem.hpp"
 
-namespace planemap::runtime::testing {
+namespace planemap::testing {
+
+using runtime::MsProblem;
+using runtime::MsProblemSpec;
+using runtime::OptimizerConfig;
+using runtime::RobotLimits;
 
 /// A 10 m × 10 m grid around the origin whose ESDF is a + bx x + by y.
 PlaneGrid linearGrid(double a, double bx, double by);
@@ -26,4 +31,4 @@ struct MsFixture {
 /// A point with positive durations and increasing arc lengths, otherwise random.
 std::vector<double> randomPoint(const MsProblem& p, std::mt19937* rng);
 
-}  // namespace planemap::runtime::testing
+}  // namespace planemap::testing

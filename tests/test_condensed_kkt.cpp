@@ -40,13 +40,13 @@ struct System {
 /// barrier diagonals log-uniform in [10^-decades, 10^decades] on the bounded variables and the
 /// slacks.
 System realSystem(std::mt19937* rng, bool convex = true, double decades = 3.0) {
-  testing::MsFixture f;
+  planemap::testing::MsFixture f;
   f.config.convex_hessian = convex;
   const MsProblem p(f.map, f.spec, f.limits, f.config);
   const int n_full = p.numVariables(), m = p.numConstraints();
   std::vector<double> xl(static_cast<std::size_t>(n_full)), xu(xl.size()), gl(static_cast<std::size_t>(m)), gu(gl.size());
   p.bounds(xl.data(), xu.data(), gl.data(), gu.data());
-  const std::vector<double> x = testing::randomPoint(p, rng);
+  const std::vector<double> x = planemap::testing::randomPoint(p, rng);
   std::uniform_real_distribution<double> u(-1.0, 1.0), e(-decades, decades);
   std::vector<double> lambda(static_cast<std::size_t>(m));
   for (double& l : lambda) l = u(*rng);
@@ -236,7 +236,7 @@ TEST(CondensedKkt, ZeroHessianRowsOfFreePositionsNeedTheCongruence) {
   std::mt19937 rng(8);
   System s = realSystem(&rng);
   // Flat ESDF: the clearance rows no longer depend on the positions; no barrier term on them.
-  testing::MsFixture f;
+  planemap::testing::MsFixture f;
   const MsProblem p(f.map, f.spec, f.limits, f.config);
   std::vector<bool> is_position(static_cast<std::size_t>(s.pattern.n), false);
   {
@@ -344,7 +344,7 @@ TEST(CondensedKkt, SetWMapsIntoTheEnvelopeOrRefuses) {
 
 // Ordered in time, the envelope of a chain of segments grows linearly with the chain.
 TEST(CondensedKkt, EnvelopeIsBandedInTime) {
-  testing::MsFixture f;
+  planemap::testing::MsFixture f;
   std::mt19937 rng(3);
   std::vector<double> per_row;
   for (int segments : {2, 8, 32}) {

@@ -32,9 +32,9 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace planemap::runtime {
 namespace {
 
-using testing::linearGrid;
-using testing::randomPoint;
-using Fixture = testing::MsFixture;
+using planemap::testing::linearGrid;
+using planemap::testing::randomPoint;
+using Fixture = planemap::testing::MsFixture;
 
 TEST(MsProblem, ObjectiveGradientMatchesFiniteDifferences) {
   Fixture f;

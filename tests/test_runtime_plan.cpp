@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "compiled_scene.hpp"
+#include "plan_checks.hpp"
 #include "planemap/common/geometry.hpp"
 #include "planemap/compiler/pipeline.hpp"
 #include "shared_data.hpp"
@@ -19,65 +20,8 @@ namespace {
 
 using planemap::testing::compiledScene;
 
-Query queryOf(const scenes::QuerySpec& q) {
-  Query out;
-  out.start.position = q.start.head<3>();
-  out.start.yaw_rad = q.start[3];
-  out.goal.position = q.goal.head<3>();
-  out.goal.yaw_rad = q.goal[3];
-  return out;
-}
-
-double angleDiff(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * M_PI)); }
-
-/// Everything the issue asks of one trajectory; returns the number of failures it reported.
-void checkPlan(const Map& map, const Query& q, const PlanResult& r, const PlannerConfig& config, const std::string& what) {
-  ASSERT_EQ(r.status, PlanStatus::kOk) << what << ": " << r.message;
-  const Trajectory& t = r.trajectory;
-  ASSERT_FALSE(t.empty());
-  // Constraints at 50 Hz, within 1 %.
-  const TrajectoryCheck c = checkTrajectory(t, map, config.robot, 50.0);
-  EXPECT_LE(c.worstViolation(), 0.01) << what << ": " << c.worstName() << " speed " << c.max_speed_ratio << " coupling "
-                                      << c.max_coupling_ratio << " accel " << c.max_accel_ratio << " stair "
-                                      << c.max_stair_ratio << " esdf " << c.min_esdf_ratio;
-  // Start and goal poses.
-  Location s, g;
-  ASSERT_TRUE(locate(map, q.start.position, config.locate, &s));
-  ASSERT_TRUE(locate(map, q.goal.position, config.locate, &g));
-  const State a = t.sample(0.0), b = t.sample(t.duration());
-  EXPECT_LT((a.position - s.world).norm(), 0.01) << what;
-  EXPECT_LT((b.position - g.world).norm(), 0.01) << what;
-  EXPECT_LT(angleDiff(a.yaw, q.start.yaw_rad), 1.0 * M_PI / 180) << what;
-  EXPECT_LT(angleDiff(b.yaw, q.goal.yaw_rad), 1.0 * M_PI / 180) << what;
-  EXPECT_NEAR(b.v, 0.0, 1e-6) << what;
-  EXPECT_NEAR(b.omega, 0.0, 1e-6) << what;
-  // Plane switches: on the connection line within 1 cm, continuous position, yaw, v, ω.
-  const auto& segs = t.segments();
-  int switches = 0;
-  for (std::size_t k = 1; k < segs.size(); ++k) {
-    const double ts = segs[k].t0;
-    const State before = t.sample(ts - 1e-9), after = t.sample(ts + 1e-9);
-    EXPECT_LT((before.position - after.position).norm(), 0.01) << what << " knot " << k;
-    EXPECT_NEAR(before.v, after.v, 1e-6) << what << " knot " << k;
-    EXPECT_NEAR(before.omega, after.omega, 1e-6) << what << " knot " << k;
-    if (segs[k].plane == segs[k - 1].plane) {
-      EXPECT_LT(angleDiff(before.yaw, after.yaw), 1e-4) << what << " knot " << k;
-      continue;
-    }
-    ++switches;
-    // The heading's world yaw is continuous up to the inclined plane's projection (< 2°).
-    EXPECT_LT(angleDiff(before.yaw, after.yaw), 2.0 * M_PI / 180) << what << " switch at knot " << k;
-    double best = 1e9;
-    for (const Connection& cn : map.connections) {
-      const bool joins = (cn.plane_a == segs[k - 1].plane && cn.plane_b == segs[k].plane) ||
-                         (cn.plane_b == segs[k - 1].plane && cn.plane_a == segs[k].plane);
-      if (joins) best = std::min(best, distanceToSegment(before.position, cn.endpoint0, cn.endpoint1));
-    }
-    EXPECT_LT(best, 0.01) << what << " switch at knot " << k << " is " << best << " m off the line";
-  }
-  EXPECT_EQ(switches + 1, static_cast<int>(r.planes.size())) << what;
-  EXPECT_LT(r.switch_gap_m, 0.01) << what << ": the result reports a jump at a plane switch";
-}
+using planemap::testing::checkPlan;
+using planemap::testing::queryOf;
 
 const char* const kScenes[] = {"multilayer", "platform", "building", "planes", "spiral_stairs"};
 
@@ -165,6 +109,23 @@ TEST(RuntimePlan, BadQueriesGetAStatusAndAMessage) {
   q.goal.position = Vec3(28, 5, 0);
   const PlanResult r = cut_planner.plan(q);
   EXPECT_EQ(r.status, PlanStatus::kNoValidPath) << r.message;
+  // A plan whose trajectory crosses a limit between the optimiser's nodes is not ok: here the
+  // margins are off, the nodes sparse and the repair solve off, so it cuts the corner of the
+  // top level's wall; the status names the limit, by how much, when and where.
+  {
+    const auto& ml = compiledScene("multilayer");
+    PlannerConfig loose;
+    loose.optimizer.constraint_margin = 0.0;
+    loose.optimizer.clearance_margin_m = 0.0;
+    loose.optimizer.simpson_intervals = 8;
+    loose.optimizer.repair_tolerance = 1.0;
+    const PlanResult v = Planner(ml.map, loose).plan(queryOf(ml.scene.queries.front()));
+    EXPECT_EQ(v.status, PlanStatus::kConstraintViolated) << v.message;
+    EXPECT_GT(v.check.worstViolation(), loose.optimizer.check_tolerance);
+    EXPECT_NE(v.message.find(v.check.worstName()), std::string::npos) << v.message;
+    EXPECT_NE(v.message.find(" at t = "), std::string::npos) << v.message;
+    EXPECT_NE(v.message.find("on plane"), std::string::npos) << v.message;
+  }
   // A bad config is refused at construction.
   PlannerConfig bad;
   bad.robot.v_max_mps = -1;
@@ -199,9 +160,11 @@ TEST(RuntimePlan, EightThreadsOnOneMapGiveTheSerialResults) {
   }
 }
 
-// The condensed KKT solver against MUMPS on whole solves: the same iterations and trajectory;
-// and with every condensed factorisation made to fail (a pivot tolerance nothing passes) every
-// matrix goes to MUMPS and the plan is still the same.
+// The condensed KKT solver against MUMPS on whole solves: the same iterations and trajectory
+// (to 1e-5 of its duration and length: the two solvers round differently, and the solve stops
+// once the objective changes by less than 0.1 %); and with every condensed factorisation made
+// to fail (a pivot tolerance nothing passes) every matrix goes to MUMPS and the plan is still
+// the same.
 TEST(RuntimePlan, CondensedKktSolverMatchesMumpsAndFallsBackToIt) {
   for (const char* scene : {"multilayer", "building"}) {
     const auto& c = compiledScene(scene);
@@ -216,15 +179,15 @@ TEST(RuntimePlan, CondensedKktSolverMatchesMumpsAndFallsBackToIt) {
       ASSERT_EQ(b.status, PlanStatus::kOk) << what << ": " << b.message;
       ASSERT_EQ(f.status, PlanStatus::kOk) << what << ": " << f.message;
       EXPECT_EQ(a.iterations, b.iterations) << what;
-      EXPECT_NEAR(a.duration_s, b.duration_s, 1e-6) << what;
-      EXPECT_NEAR(a.length_m, b.length_m, 1e-6) << what;
+      EXPECT_NEAR(a.duration_s, b.duration_s, 1e-5 * b.duration_s) << what;
+      EXPECT_NEAR(a.length_m, b.length_m, 1e-5 * b.length_m) << what;
       EXPECT_GT(a.kkt.condensed_factorizations, 0) << what;
       EXPECT_EQ(a.kkt.fallback_factorizations, 0) << what;
       EXPECT_EQ(b.kkt.condensed_factorizations + b.kkt.fallback_factorizations, 0) << what;
       EXPECT_EQ(f.kkt.condensed_factorizations, 0) << what;
       EXPECT_GT(f.kkt.fallback_factorizations, 0) << what;
       EXPECT_EQ(f.iterations, b.iterations) << what;
-      EXPECT_NEAR(f.duration_s, b.duration_s, 1e-6) << what;
+      EXPECT_NEAR(f.duration_s, b.duration_s, 1e-5 * b.duration_s) << what;
     }
   }
 }

@@ -146,6 +146,13 @@ IpoptOutcome solveWithIpopt(const MsProblem& problem, const std::vector<double>&
   app->Options()->SetStringValue("hessian_approximation", config.exact_hessian ? "exact" : "limited-memory");
   app->Options()->SetIntegerValue("limited_memory_max_history", config.lbfgs_history);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
+  // The adaptive barrier throughout: its fall-back to fixed-μ phases solves each barrier problem
+  // to tolerance, which the convexified Hessian (a modified Newton step) does only linearly, so
+  // from a near-feasible start it idled at μ ≈ 0.1 for a hundred iterations. Over 55 queries
+  // (every named query, goal yaws and goals moved, corridors, garages of 1 to 6 storeys):
+  // 1641 iterations in all, at most 75, none failing, against 2262, 308 and 4 that ended with
+  // a limit crossed at 50 Hz (docs/runtime.md).
+  app->Options()->SetStringValue("adaptive_mu_globalization", "never-monotone-mode");
   app->Options()->SetNumericValue("tol", config.tolerance);
   app->Options()->SetNumericValue("constr_viol_tol", config.constraint_tolerance);
   // Stop early once a few iterates in a row are feasible (0.1 mm on the shooting equalities,

@@ -14,6 +14,7 @@ const char* toString(PlanStatus status) {
     case PlanStatus::kTimedOut: return "timed_out";
     case PlanStatus::kCancelled: return "cancelled";
     case PlanStatus::kOptimizationFailed: return "optimization_failed";
+    case PlanStatus::kConstraintViolated: return "constraint_violated";
   }
   return "unknown";
 }

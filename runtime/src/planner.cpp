@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "initial_guess.hpp"
 #include "ipopt_solve.hpp"
 #include "planemap/runtime/ms_problem.hpp"
 #include "planemap/runtime/speed_limit.hpp"
@@ -17,118 +18,7 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-/// A polyline in a plane's frame with its cumulative arc length.
-struct Polyline {
-  Vec2List points;
-  std::vector<double> cum;
-  void finish() {
-    cum.assign(points.size(), 0.0);
-    for (std::size_t i = 1; i < points.size(); ++i) cum[i] = cum[i - 1] + (points[i] - points[i - 1]).norm();
-  }
-  double length() const { return cum.empty() ? 0.0 : cum.back(); }
-  Vec2 at(double s) const {
-    if (points.size() == 1 || s <= 0.0) return points.front();
-    if (s >= length()) return points.back();
-    const std::size_t i = static_cast<std::size_t>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
-    const double span = cum[i] - cum[i - 1];
-    const double f = span > 0.0 ? (s - cum[i - 1]) / span : 0.0;
-    return points[i - 1] + f * (points[i] - points[i - 1]);
-  }
-};
-
 Vec2 toPlane(const Plane& p, const Vec3& world) { return (p.world_from_plane.inverse() * world).head<2>(); }
-
-double unwrapNear(double angle, double reference) { return reference + std::remainder(angle - reference, 2.0 * M_PI); }
-
-/// A knot of the initial guess: position in its plane's frame, θ, arc length s, speed v.
-struct Knot {
-  Vec2 xy;
-  double theta, s, v;
-};
-
-/// The initial guess along the searched path: knots at equal arc length in each part, headings
-/// along the path, a nominal speed under the plane's slope limit. Sets spec->goal_theta to the
-/// goal yaw unwrapped next to the path's last heading.
-std::vector<Knot> guessKnots(const Map& map, const std::vector<int>& planes, const std::vector<Polyline>& lines,
-                             const std::vector<int>& segments_per_part, const PlannerConfig& config, double goal_yaw,
-                             MsProblemSpec* spec) {
-  const OptimizerConfig& oc = config.optimizer;
-  const RobotLimits& rl = config.robot;
-  std::vector<Knot> knots;
-  for (std::size_t p = 0; p < planes.size(); ++p) {
-    const Plane& pl = map.planes[static_cast<std::size_t>(planes[p])];
-    const double yaw_offset = planeYawOffset(pl.world_from_plane);
-    const double ratio = std::min(slopeRatio(rl.rising_speed_ratio_at_30deg, rl.min_speed_ratio, pl.inclination_rad),
-                                  slopeRatio(rl.declining_speed_ratio_at_30deg, rl.min_speed_ratio, pl.inclination_rad));
-    const double v_nom = oc.nominal_speed_fraction * rl.v_max_mps * std::sqrt(ratio);
-    const Polyline& line = lines[p];
-    const int m = segments_per_part[p];
-    const double L = line.length(), delta = std::min(0.5, 0.25 * L);
-    Vec2 previous = line.points.front();  // the part's first knot, in this plane's frame
-    for (int j = (p == 0 ? 0 : 1); j <= m; ++j) {
-      const double s = L * j / m;
-      const Vec2 dir = line.at(s + delta) - line.at(s - delta);
-      Knot k;
-      k.xy = line.at(s);
-      k.theta = dir.norm() > 1e-9 ? std::atan2(dir.y(), dir.x()) + yaw_offset : (knots.empty() ? spec->start_theta : knots.back().theta);
-      k.v = v_nom;
-      k.s = knots.empty() ? 0.0 : knots.back().s + (k.xy - previous).norm();
-      previous = k.xy;
-      knots.push_back(k);
-    }
-  }
-  knots.front().theta = spec->start_theta;
-  knots.front().v = spec->start_v;
-  for (std::size_t k = 1; k < knots.size(); ++k) knots[k].theta = unwrapNear(knots[k].theta, knots[k - 1].theta);
-  const Plane& last = map.planes[static_cast<std::size_t>(planes.back())];
-  spec->goal_theta = unwrapNear(headingInPlane(last.world_from_plane, goal_yaw) + planeYawOffset(last.world_from_plane),
-                                knots.size() > 1 ? knots[knots.size() - 2].theta : spec->start_theta);
-  knots.back().theta = spec->goal_theta;
-  knots.back().v = 0.0;
-  return knots;
-}
-
-/// The NLP's starting point from the knots: durations from length and turning (longer for the
-/// first and last segment, which speed up and slow down), yaw rates from neighbouring knots.
-std::vector<double> initialGuess(const MsProblem& problem, const std::vector<Knot>& knots, const std::vector<double>& eta0,
-                                 const PlannerConfig& config) {
-  const OptimizerConfig& oc = config.optimizer;
-  const RobotLimits& rl = config.robot;
-  const MsProblemSpec& spec = problem.spec();
-  std::vector<double> x0(static_cast<std::size_t>(problem.numVariables()), 0.0);
-  std::vector<double> T(static_cast<std::size_t>(problem.numSegments()));
-  for (int k = 0; k < problem.numSegments(); ++k) {
-    const Knot& a = knots[static_cast<std::size_t>(k)];
-    const Knot& b = knots[static_cast<std::size_t>(k + 1)];
-    const double v_nom = std::max(b.v, a.v) > 0 ? std::max(a.v, b.v) : 0.5 * rl.v_max_mps;
-    double t = (b.s - a.s) / v_nom + std::abs(b.theta - a.theta) / (0.5 * rl.omega_max_radps);
-    if (k == 0 || k + 1 == problem.numSegments()) t += (b.s - a.s) / v_nom;  // speeding up, slowing down
-    T[static_cast<std::size_t>(k)] = std::clamp(t, oc.min_segment_duration_s * 2, oc.max_segment_duration_s / 2);
-    x0[static_cast<std::size_t>(problem.durationVar(k))] = T[static_cast<std::size_t>(k)];
-  }
-  for (int k = 0; k < problem.numKnots(); ++k) {
-    const Knot& kn = knots[static_cast<std::size_t>(k)];
-    x0[static_cast<std::size_t>(problem.knotVar(k, 0))] = kn.theta;
-    x0[static_cast<std::size_t>(problem.knotVar(k, 3))] = kn.s;
-    x0[static_cast<std::size_t>(problem.knotVar(k, 4))] = kn.v;
-    if (k > 0 && k + 1 < problem.numKnots()) {
-      const double dt = T[static_cast<std::size_t>(k - 1)] + T[static_cast<std::size_t>(k)];
-      x0[static_cast<std::size_t>(problem.knotVar(k, 1))] = (knots[static_cast<std::size_t>(k + 1)].theta - knots[static_cast<std::size_t>(k - 1)].theta) / dt;
-    }
-    if (problem.positionVar(k) >= 0) {
-      x0[static_cast<std::size_t>(problem.positionVar(k))] = kn.xy.x();
-      x0[static_cast<std::size_t>(problem.positionVar(k)) + 1] = kn.xy.y();
-    }
-  }
-  x0[static_cast<std::size_t>(problem.knotVar(0, 1))] = spec.start_omega;
-  for (std::size_t sw = 0; sw < eta0.size(); ++sw) {  // the graph's vertex, kept where the planes meet
-    double lo = 0.0, hi = 1.0;
-    problem.etaRange(static_cast<int>(sw), &lo, &hi);
-    x0[static_cast<std::size_t>(problem.etaVar(static_cast<int>(sw)))] = std::clamp(eta0[sw], lo, hi);
-  }
-
-  return x0;
-}
 
 }  // namespace
 
@@ -165,6 +55,10 @@ Status validatePlannerConfig(const PlannerConfig& c) {
     return bad("optimizer segment durations must satisfy 0 < min < max");
   if (!(o.nominal_speed_fraction > 0 && o.nominal_speed_fraction <= 1))
     return bad("optimizer.nominal_speed_fraction must be in (0, 1]");
+  if (!(o.check_tolerance >= 0)) return bad("optimizer.check_tolerance must be >= 0");
+  if (!(o.max_turn_per_segment_rad > 0)) return bad("optimizer.max_turn_per_segment_rad must be > 0");
+  if (!(o.guess_extra_clearance_m >= 0)) return bad("optimizer.guess_extra_clearance_m must be >= 0");
+  if (!(o.guess_max_radius_m > 0)) return bad("optimizer.guess_max_radius_m must be > 0");
   if (o.max_iterations < 1) return bad("optimizer.max_iterations must be >= 1");
   if (!(o.stall_objective_change >= 0) || o.stall_iterations < 1) return bad("optimizer stall settings must be >= 0 and >= 1");
   if (!(o.tolerance > 0 && o.constraint_tolerance > 0)) return bad("optimizer tolerances must be > 0");
@@ -241,33 +135,36 @@ PlanResult Planner::plan(const Query& q) const {
     const Vec3 d = c.endpoint1 - c.endpoint0;
     eta0.push_back(std::clamp((gv.position - c.endpoint0).dot(d) / std::max(1e-12, d.squaredNorm()), 0.0, 1.0));
   }
-  std::vector<Polyline> lines(parts);
+  GuessInput guess_input;
+  guess_input.planes = sr.planes;
+  guess_input.connections = spec.connections;
+  guess_input.eta = eta0;
+  guess_input.polylines.resize(parts);
   {
     std::size_t i = 0;
     for (std::size_t p = 0; p < parts; ++p) {
       const Plane& pl = map_.planes[static_cast<std::size_t>(sr.planes[p])];
-      Polyline& line = lines[p];
-      line.points.push_back(p == 0 ? start.plane_xy : toPlane(pl, map_.vertices[static_cast<std::size_t>(sr.vertices[p - 1])].position));
-      for (; i < sr.path.size() && sr.path_plane[i] == sr.planes[p]; ++i) line.points.push_back(toPlane(pl, sr.path[i]));
-      line.points.push_back(p + 1 == parts ? goal.plane_xy
-                                           : toPlane(pl, map_.vertices[static_cast<std::size_t>(sr.vertices[p])].position));
-      line.finish();
+      Vec2List& line = guess_input.polylines[p];
+      line.push_back(p == 0 ? start.plane_xy : toPlane(pl, map_.vertices[static_cast<std::size_t>(sr.vertices[p - 1])].position));
+      for (; i < sr.path.size() && sr.path_plane[i] == sr.planes[p]; ++i) line.push_back(toPlane(pl, sr.path[i]));
+      line.push_back(p + 1 == parts ? goal.plane_xy : toPlane(pl, map_.vertices[static_cast<std::size_t>(sr.vertices[p])].position));
     }
   }
   const OptimizerConfig& oc = config_.optimizer;
   const RobotLimits& rl = config_.robot;
-  for (const Polyline& line : lines) {
-    const int n = static_cast<int>(std::ceil(line.length() / oc.segment_length_m));
-    spec.segments_per_part.push_back(std::max(oc.min_segments_per_plane, n));
-  }
   const Plane& first = map_.planes[static_cast<std::size_t>(start.plane)];
   spec.start_xy = start.plane_xy;
   spec.goal_xy = goal.plane_xy;
   spec.start_theta = headingInPlane(first.world_from_plane, q.start.yaw_rad) + planeYawOffset(first.world_from_plane);
   spec.start_omega = q.start_omega_radps;
   spec.start_v = q.start_v_mps;
-
-  const std::vector<Knot> knots = guessKnots(map_, sr.planes, lines, spec.segments_per_part, config_, q.goal.yaw_rad, &spec);
+  guess_input.start_theta = spec.start_theta;
+  guess_input.start_v = spec.start_v;
+  guess_input.start_omega = spec.start_omega;
+  guess_input.goal_yaw = q.goal.yaw_rad;
+  const InitialGuess guess = makeInitialGuess(map_, guess_input, config_);
+  spec.segments_per_part = guess.segments_per_part;
+  spec.goal_theta = guess.goal_theta;
   IpoptOutcome outcome;
   // Solves from x0 with the given rows and evaluates the result: end-of-part error, trajectory
   // and its 50 Hz check.
@@ -276,7 +173,7 @@ PlanResult Planner::plan(const Query& q) const {
     result.segments = problem.numSegments();
     result.variables = problem.numVariables();
     result.constraints = problem.numConstraints();
-    const std::vector<double> x0 = x_start ? *x_start : initialGuess(problem, knots, eta0, config_);
+    const std::vector<double> x0 = x_start ? *x_start : initialPoint(problem, guess);
     const int earlier_iterations = outcome.iterations;
     const KktSolverStats earlier_kkt = outcome.kkt;
     outcome = solveWithIpopt(problem, x0, rows, q.deadline);
@@ -332,7 +229,19 @@ PlanResult Planner::plan(const Query& q) const {
   result.length_m = result.trajectory.length();
   result.duration_s = result.trajectory.duration();
   if (outcome.timed_out) return fail(PlanStatus::kTimedOut, "the deadline passed during the optimisation (" + std::to_string(outcome.iterations) + " Ipopt iterations)");
-  if (!outcome.solved) return fail(PlanStatus::kOptimizationFailed, "trajectory optimisation failed: " + outcome.message);
+  // Where the last iterate is furthest from feasible: the shooting equalities (the trajectory
+  // does not close) or the limits sampled at 50 Hz.
+  auto furthest = [&]() {
+    std::ostringstream w;
+    if (result.equality_error_m > 0.01) w << "the trajectory does not close by " << result.equality_error_m << " m; ";
+    w << result.check.describeWorst();
+    return w.str();
+  };
+  if (!outcome.solved)
+    return fail(PlanStatus::kOptimizationFailed, "trajectory optimisation failed: " + outcome.message + "; at its last iterate " + furthest());
+  if (result.check.worstViolation() > oc.check_tolerance)
+    return fail(PlanStatus::kConstraintViolated, "the optimised trajectory crosses a limit between its nodes: " +
+                                                     result.check.describeWorst() + repair_note);
   std::ostringstream msg;
   msg << "planned over " << parts << (parts == 1 ? " plane" : " planes") << "; ";
   if (result.check.worstViolation() == 0.0) msg << "every constraint holds at 50 Hz";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "planemap/runtime/esdf_lookup.hpp"
 #include "planemap/runtime/speed_limit.hpp"
@@ -20,10 +21,23 @@ const char* TrajectoryCheck::worstName() const {
   return names[std::max_element(v, v + 5) - v];
 }
 
+std::string TrajectoryCheck::describeWorst() const {
+  const double v = worstViolation();
+  if (v <= 0.0) return "every constraint holds";
+  char buf[200];
+  const std::string name = worstName();
+  const std::string what = name == "clearance" ? "the clearance is " + std::to_string(v * 100.0).substr(0, 4) + " % inside d_s"
+                                               : "the " + name + " limit is exceeded by " + std::to_string(v * 100.0).substr(0, 4) + " %";
+  std::snprintf(buf, sizeof buf, " at t = %.2f s, (%.2f, %.2f, %.2f) on plane %d", worst_time_s, worst_position.x(),
+                worst_position.y(), worst_position.z(), worst_plane);
+  return what + buf;
+}
+
 TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const Map& map, const RobotLimits& limits, double rate_hz) {
   TrajectoryCheck out;
   if (trajectory.empty() || rate_hz <= 0.0) return out;
   const int n = std::max(1, static_cast<int>(std::ceil(trajectory.duration() * rate_hz)));
+  double worst = -1e300;
   for (int i = 0; i <= n; ++i) {
     const State s = trajectory.sample(trajectory.duration() * i / n);
     const Plane& p = map.planes[static_cast<std::size_t>(s.plane)];
@@ -38,6 +52,12 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const Map& map, co
     const Vec2 xy = (p.world_from_plane.inverse() * s.position).head<2>();
     const double e = esdfBilinear(p.grid, xy) / limits.safety_distance_m;
     if (e < out.min_esdf_ratio) out.min_esdf_ratio = e, out.min_esdf_time_s = s.t;
+    double here = std::max({std::abs(s.v) / V, std::abs(s.omega) / limits.omega_max_radps + std::abs(s.v) / V,
+                            std::abs(s.accel) / limits.accel_max_mps2}) - 1.0;
+    if (p.kind == PlaneKind::kStair)
+      here = std::max(here, std::abs(std::remainder(s.heading_in_plane, M_PI)) / limits.stair_heading_max_rad - 1.0);
+    here = std::max(here, 1.0 - e);
+    if (here > worst) worst = here, out.worst_time_s = s.t, out.worst_position = s.position, out.worst_plane = s.plane;
     ++out.samples;
   }
   return out;

@@ -52,6 +52,7 @@ const std::vector<Binding>& bindings() {
     PM_INT("optimizer.simpson_intervals", optimizer.simpson_intervals, 2, 64, "Simpson intervals per segment (even); constraints are imposed at its nodes");
     PM_INT("optimizer.dynamics_node_stride", optimizer.dynamics_node_stride, 1, 64, "speed, coupling, acceleration and stair rows at every this-th Simpson node (clearance rows at every even node)");
     PM_REAL("optimizer.repair_tolerance", optimizer.repair_tolerance, 0.0, 1.0, "a 50 Hz check finding a limit crossed by more than this fraction solves again, from that solution, with rows at every node");
+    PM_REAL("optimizer.check_tolerance", optimizer.check_tolerance, 0.0, 1.0, "a plan is ok only if every limit holds at 50 Hz to this fraction; beyond it the status is constraint_violated and the message names the limit, by how much, when and where");
     PM_REAL("optimizer.jerk_weight_yaw", optimizer.jerk_weight_yaw, 0.0, 1e6, "W for the yaw jerk [s^5/rad^2]");
     PM_REAL("optimizer.jerk_weight_arc", optimizer.jerk_weight_arc, 0.0, 1e6, "W for the arc-length jerk [s^5/m^2]");
     PM_REAL("optimizer.time_weight", optimizer.time_weight, 1e-6, 1e6, "epsilon_T, weight of the duration [1/s]");
@@ -61,6 +62,9 @@ const std::vector<Binding>& bindings() {
     PM_REAL("optimizer.min_segment_duration_s", optimizer.min_segment_duration_s, 1e-3, 10.0, "shortest segment [s]");
     PM_REAL("optimizer.max_segment_duration_s", optimizer.max_segment_duration_s, 0.1, 1000.0, "longest segment [s]");
     PM_REAL("optimizer.nominal_speed_fraction", optimizer.nominal_speed_fraction, 0.01, 1.0, "the initial guess drives at this fraction of the limit");
+    PM_REAL("optimizer.max_turn_per_segment_rad", optimizer.max_turn_per_segment_rad, 0.05, 6.3, "the initial layout gives a segment at most this much turning (and at most segment_length_m of travel): knots are spread evenly in travel plus turning [rad]");
+    PM_REAL("optimizer.guess_extra_clearance_m", optimizer.guess_extra_clearance_m, 0.0, 2.0, "the initial path (the searched grid path pulled tight, corners rounded) keeps d_s + clearance_margin_m + this from obstacles where the searched path has that much room [m]");
+    PM_REAL("optimizer.guess_max_radius_m", optimizer.guess_max_radius_m, 0.05, 20.0, "the initial path's corners are arcs of at most this radius [m]");
     PM_INT("optimizer.max_iterations", optimizer.max_iterations, 1, 100000, "Ipopt iteration limit");
     PM_REAL("optimizer.stall_objective_change", optimizer.stall_objective_change, 0.0, 1.0, "stop once the objective changes by less than this fraction ...");
     PM_INT("optimizer.stall_iterations", optimizer.stall_iterations, 1, 1000, "... for this many feasible iterates in a row");

@@ -12,7 +12,8 @@ enum class PlanStatus {
   kNoValidPath,         ///< the start's and goal's planes are not connected
   kTimedOut,            ///< the deadline passed
   kCancelled,
-  kOptimizationFailed,
+  kOptimizationFailed,  ///< the optimiser did not converge (the message names the constraint furthest off and where)
+  kConstraintViolated,  ///< it converged, but sampled at 50 Hz a limit is crossed by more than 1 % (which, where)
 };
 
 const char* toString(PlanStatus status);

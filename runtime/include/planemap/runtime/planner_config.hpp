@@ -30,6 +30,8 @@ struct OptimizerConfig {
   int dynamics_node_stride = 2;     ///< speed, coupling, acceleration and stair rows at every this-th node
   double repair_tolerance = 0.005;  ///< a 50 Hz check finding a limit crossed by more than this fraction
                                     ///< solves again from that solution with rows at every node
+  double check_tolerance = 0.01;    ///< a plan is ok only if every limit holds at 50 Hz to this fraction;
+                                    ///< beyond it the result is constraint_violated, naming which and where
   double max_segment_length_m = 2.0;  ///< no segment may grow longer than this [m]
   int min_segments_per_plane = 2;   ///< each plane's part has at least this many segments
   int simpson_intervals = 16;       ///< Simpson intervals per segment (even); constraints are imposed at its nodes
@@ -43,6 +45,11 @@ struct OptimizerConfig {
   double min_segment_duration_s = 0.2;  ///< [s]
   double max_segment_duration_s = 4.0;  ///< [s]; with max_segment_length_m it bounds the node spacing
   double nominal_speed_fraction = 0.5;  ///< the initial guess drives at this fraction of the limit
+  double max_turn_per_segment_rad = 1.0;  ///< the initial layout gives a segment at most this much turning
+                                           ///< (and at most segment_length_m of travel) [rad]
+  double guess_extra_clearance_m = 0.1;   ///< the initial path keeps d_s + clearance_margin_m + this where the
+                                           ///< searched path has that much room [m]
+  double guess_max_radius_m = 1.0;        ///< the initial path's corners are arcs of at most this radius [m]
   int max_iterations = 500;
   double stall_objective_change = 1e-3;  ///< stop once the objective changes by less than this fraction ...
   int stall_iterations = 3;              ///< ... for this many feasible iterates in a row

@@ -1,0 +1,266 @@
+#include "initial_guess.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "planemap/common/geometry.hpp"
+#include "planemap/runtime/drivable_path.hpp"
+#include "planemap/runtime/esdf_lookup.hpp"
+#include "planemap/runtime/speed_limit.hpp"
+
+namespace planemap::runtime {
+namespace {
+
+std::size_t u(int i) { return static_cast<std::size_t>(i); }
+
+double unwrapNear(double angle, double reference) { return reference + std::remainder(angle - reference, 2.0 * M_PI); }
+
+/// A part's samples with the measure the knots are spread evenly in: travel in segment lengths
+/// plus turning in max_turn_per_segment_rad, so that a segment neither travels nor turns too far.
+struct Measured {
+  std::vector<PathSample> samples;
+  std::vector<double> measure;
+};
+
+Measured measure(std::vector<PathSample> samples, double segment_length, double max_turn) {
+  Measured m;
+  m.samples = std::move(samples);
+  m.measure.assign(m.samples.size(), 0.0);
+  for (std::size_t i = 1; i < m.samples.size(); ++i)
+    m.measure[i] = m.measure[i - 1] + (m.samples[i].s - m.samples[i - 1].s) / segment_length +
+                   std::abs(m.samples[i].heading - m.samples[i - 1].heading) / max_turn;
+  return m;
+}
+
+/// Where the knots go, in measure: at the path's pieces (a straight run, an arc, a turn in
+/// place each gets its own segments, so that none spans the change from one to the next), a
+/// piece cut into as many segments as its measure needs; a boundary closer than `merge` to the
+/// one before is dropped. At least `min_segments` (the longest split).
+std::vector<double> knotMeasures(const Measured& m, int min_segments, double merge) {
+  std::vector<double> at = {0.0};
+  const std::size_t last = m.samples.size() - 1;
+  for (std::size_t i = 1; i <= last; ++i) {
+    if (!m.samples[i].piece_start && i != last) continue;
+    const double from = at.back(), to = m.measure[i];
+    if (to - from < merge) {
+      if (i == last && at.size() > 1) at.back() = to;  // the path's end replaces the boundary before it
+      else if (i == last) at.push_back(to);
+      continue;
+    }
+    const int n = static_cast<int>(std::ceil(to - from - 1e-9));
+    for (int j = 1; j <= n; ++j) at.push_back(from + (to - from) * j / n);
+  }
+  if (at.size() == 1) at.push_back(m.measure.back());
+  while (static_cast<int>(at.size()) - 1 < min_segments) {
+    std::size_t widest = 1;
+    for (std::size_t j = 1; j < at.size(); ++j)
+      if (at[j] - at[j - 1] > at[widest] - at[widest - 1]) widest = j;
+    at.insert(at.begin() + static_cast<long>(widest), 0.5 * (at[widest - 1] + at[widest]));
+  }
+  return at;
+}
+
+/// The point at measure t: position, arc length and heading interpolated between the samples
+/// around it; `turning` when those two lie at one place (a turn in place); the curvature the
+/// robot drives there (the heading change per length over the step, at least the arc's).
+struct At {
+  PathSample p;
+  bool turning = false;
+  double curvature = 0.0;
+};
+
+At atMeasure(const Measured& m, double t) {
+  At a;
+  const auto& ms = m.measure;
+  std::size_t i = static_cast<std::size_t>(std::upper_bound(ms.begin(), ms.end(), t) - ms.begin());
+  i = std::clamp<std::size_t>(i, 1, ms.size() - 1);
+  const PathSample &p0 = m.samples[i - 1], &p1 = m.samples[i];
+  const double span = ms[i] - ms[i - 1], f = span > 0 ? std::clamp((t - ms[i - 1]) / span, 0.0, 1.0) : 0.0;
+  a.p = p0;
+  a.p.xy = p0.xy + f * (p1.xy - p0.xy);
+  a.p.s = p0.s + f * (p1.s - p0.s);
+  a.p.heading = p0.heading + f * (p1.heading - p0.heading);
+  const double ds = p1.s - p0.s;
+  a.turning = ds < 1e-9 && std::abs(p1.heading - p0.heading) > 1e-9;
+  a.curvature = ds > 1e-9 ? std::max(std::abs(p0.curvature), std::abs(p1.heading - p0.heading) / ds) : 0.0;
+  a.p.curvature = ds > 1e-9 ? (p1.heading - p0.heading) / ds : 0.0;
+  return a;
+}
+
+/// A point `length` before (sign −1) or after (+1) `p` along the world direction `dir`, in plane
+/// pl's frame, shortened while it lies closer than `clearance` to an obstacle; false if even a
+/// tenth of a metre does.
+bool runPoint(const Plane& pl, const Vec2& p, const Vec3& dir, double sign, double length, double clearance, Vec2* out) {
+  const Vec2 d = (pl.world_from_plane.linear().transpose() * dir).head<2>();
+  if (d.norm() < 1e-9) return false;
+  for (double l = length; l >= 0.1; l *= 0.5) {
+    *out = p + sign * l * d.normalized();
+    if (esdfBilinear(pl.grid, *out) >= clearance) return true;
+  }
+  return false;
+}
+
+/// Stairs straight along their ascent line: the flight's part becomes the line from its entry
+/// point, its exit crossing point moved onto that line (within where the planes meet), and the
+/// parts before and after get a fixed point a short run off the flight's ends.
+void alignStairs(const Map& map, const PlannerConfig& config, GuessInput* in, std::vector<std::vector<bool>>* fixed) {
+  const std::size_t parts = in->planes.size();
+  fixed->assign(parts, {});
+  auto planeOf = [&](std::size_t p) -> const Plane& { return map.planes[u(in->planes[p])]; };
+  auto inFrame = [](const Plane& pl, const Vec3& w) { return Vec2((pl.world_from_plane.inverse() * w).head<2>()); };
+  const double run = 0.6, clearance = config.robot.safety_distance_m + config.optimizer.clearance_margin_m;
+  for (std::size_t p = 0; p < parts; ++p) {
+    const Plane& st = planeOf(p);
+    if (st.kind != PlaneKind::kStair) continue;
+    Vec2List& line = in->polylines[p];
+    const Vec2 entry = line.front();
+    if (p + 1 < parts) {
+      const Connection& c = map.connections[u(in->connections[p])];
+      const Vec2 l0 = inFrame(st, c.endpoint0), l1 = inFrame(st, c.endpoint1);
+      if (std::abs(l1.y() - l0.y()) > 1e-6) {
+        double lo = 0.0, hi = 1.0;
+        switchGate(st.world_from_plane, planeOf(p + 1).world_from_plane, c.endpoint0, c.endpoint1,
+                   config.optimizer.max_switch_gap_m, &lo, &hi);
+        in->eta[p] = std::clamp((entry.y() - l0.y()) / (l1.y() - l0.y()), lo, hi);
+        const Vec3 w = c.endpoint0 + in->eta[p] * (c.endpoint1 - c.endpoint0);
+        line.back() = inFrame(st, w);
+        in->polylines[p + 1].front() = inFrame(planeOf(p + 1), w);
+      }
+    }
+    line = {entry, line.back()};
+    // The direction of travel on the flight, in the world, for the runs before and after it.
+    const double sign = line.back().x() >= entry.x() ? 1.0 : -1.0;
+    const Vec3 travel = st.world_from_plane.linear() * Vec3(sign, 0.0, 0.0);
+    Vec2 q;
+    if (p > 0 && planeOf(p - 1).kind != PlaneKind::kStair && in->polylines[p - 1].size() >= 2 &&
+        runPoint(planeOf(p - 1), in->polylines[p - 1].back(), travel, -1.0, run, clearance, &q)) {
+      Vec2List& prev = in->polylines[p - 1];
+      prev.insert(prev.end() - 1, q);
+      (*fixed)[p - 1].assign(prev.size(), false);
+      (*fixed)[p - 1][prev.size() - 2] = true;
+    }
+    if (p + 1 < parts && planeOf(p + 1).kind != PlaneKind::kStair && in->polylines[p + 1].size() >= 2 &&
+        runPoint(planeOf(p + 1), in->polylines[p + 1].front(), travel, 1.0, run, clearance, &q)) {
+      Vec2List& next = in->polylines[p + 1];
+      next.insert(next.begin() + 1, q);
+      (*fixed)[p + 1].assign(next.size(), false);
+      (*fixed)[p + 1][1] = true;
+    }
+  }
+}
+
+}  // namespace
+
+InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const PlannerConfig& config) {
+  const OptimizerConfig& oc = config.optimizer;
+  const RobotLimits& rl = config.robot;
+  GuessInput in = input;
+  std::vector<std::vector<bool>> fixed;
+  alignStairs(map, config, &in, &fixed);
+  const std::size_t parts = in.planes.size();
+  InitialGuess g;
+  g.eta = in.eta;
+  DrivablePathConfig dc;
+  dc.clearance_m = rl.safety_distance_m + oc.clearance_margin_m + oc.guess_extra_clearance_m;
+  dc.max_radius_m = oc.guess_max_radius_m;
+  const bool turn_at_start = std::abs(in.start_v) < 0.1;
+  double theta = in.start_theta;  // θ of the last knot placed
+  double s_total = 0.0;
+  for (std::size_t p = 0; p < parts; ++p) {
+    const Plane& pl = map.planes[u(in.planes[p])];
+    const double yaw_offset = planeYawOffset(pl.world_from_plane);
+    std::vector<PathSample> path = drivablePath(pl.grid, in.polylines[p], dc, fixed[p]);
+    // Headings as θ (world-yaw-like), continuous from the knot before.
+    const double shift = unwrapNear(path.front().heading + yaw_offset, theta) - (path.front().heading + yaw_offset);
+    for (PathSample& ps : path) ps.heading += shift + yaw_offset;
+    if (path.size() == 1) path.front().heading = theta;
+    if (p == 0 && turn_at_start) {  // turn in place from the start heading onto the path
+      PathSample first = path.front();
+      first.heading = in.start_theta;
+      first.piece_start = true;
+      path.front().piece_start = true;
+      path.insert(path.begin(), first);
+    } else if (p == 0) {
+      path.front().heading = in.start_theta;
+    }
+    if (p + 1 == parts) {  // and onto the goal heading at the end
+      const Plane& last = map.planes[u(in.planes.back())];
+      g.goal_theta = unwrapNear(headingInPlane(last.world_from_plane, in.goal_yaw) + yaw_offset, path.back().heading);
+      PathSample end = path.back();
+      end.heading = g.goal_theta;
+      end.piece_start = true;
+      path.push_back(end);
+    }
+    // The plane's speed: the slope limit straight up or down, whichever is lower; slower where
+    // the path turns, so that |ω|/ω_M + v/V stays at the same fraction of the limit. Segments
+    // short enough to be driven at that speed within the longest duration.
+    const double ratio = std::min(slopeRatio(rl.rising_speed_ratio_at_30deg, rl.min_speed_ratio, pl.inclination_rad),
+                                  slopeRatio(rl.declining_speed_ratio_at_30deg, rl.min_speed_ratio, pl.inclination_rad));
+    const double V = rl.v_max_mps * std::sqrt(ratio);
+    if (p > 0) g.knots.back().v = std::min(g.knots.back().v, oc.nominal_speed_fraction * V);  // the switch obeys both planes
+    const double seg_len = std::min(oc.segment_length_m, 0.8 * oc.max_segment_duration_s * oc.nominal_speed_fraction * V);
+    const Measured m = measure(std::move(path), seg_len, oc.max_turn_per_segment_rad);
+    const std::vector<double> at = knotMeasures(m, oc.min_segments_per_plane, 0.3);
+    const int n = static_cast<int>(at.size()) - 1;
+    g.segments_per_part.push_back(n);
+    for (int j = p == 0 ? 0 : 1; j <= n; ++j) {
+      const At a = atMeasure(m, at[u(j)]);
+      GuessKnot k;
+      k.xy = a.p.xy;
+      k.theta = a.p.heading;
+      k.s = s_total + a.p.s;
+      k.v = a.turning ? 0.0 : oc.nominal_speed_fraction / (a.curvature / rl.omega_max_radps + 1.0 / V);
+      g.knots.push_back(k);
+      theta = k.theta;
+    }
+    s_total += m.samples.back().s;
+  }
+  g.knots.front().theta = in.start_theta;
+  g.knots.front().v = in.start_v;
+  g.knots.back().theta = g.goal_theta;
+  g.knots.back().v = 0.0;
+  // Durations from the distance and the knots' speeds, long enough for the turning; yaw rates
+  // from the neighbours.
+  const std::size_t M = g.knots.size() - 1;
+  g.durations.resize(M);
+  const double t_min = 2.0 * oc.min_segment_duration_s, t_max = 0.9 * oc.max_segment_duration_s;
+  for (std::size_t k = 0; k < M; ++k) {
+    const GuessKnot &a = g.knots[k], &b = g.knots[k + 1];
+    const double ds = std::abs(b.s - a.s), dth = std::abs(b.theta - a.theta);
+    const double v_sum = a.v + b.v;
+    const double v_fallback = oc.nominal_speed_fraction * rl.v_max_mps;
+    double t = ds < 1e-9 ? 0.0 : (v_sum > 1e-3 ? 2.0 * ds / v_sum : 3.0 * ds / v_fallback);
+    t = std::max(t, dth / (0.5 * rl.omega_max_radps));
+    t = std::max(t, std::abs(b.v - a.v) / (0.5 * rl.accel_max_mps2));
+    g.durations[k] = std::clamp(t, t_min, t_max);
+  }
+  for (std::size_t k = 1; k < M; ++k)
+    g.knots[k].omega = (g.knots[k + 1].theta - g.knots[k - 1].theta) / (g.durations[k - 1] + g.durations[k]);
+  g.knots.front().omega = in.start_omega;
+  g.knots.back().omega = 0.0;
+  return g;
+}
+
+std::vector<double> initialPoint(const MsProblem& problem, const InitialGuess& g) {
+  std::vector<double> x0(static_cast<std::size_t>(problem.numVariables()), 0.0);
+  for (int k = 0; k < problem.numSegments(); ++k) x0[u(problem.durationVar(k))] = g.durations[u(k)];
+  for (int k = 0; k < problem.numKnots(); ++k) {
+    const GuessKnot& kn = g.knots[u(k)];
+    x0[u(problem.knotVar(k, 0))] = kn.theta;
+    x0[u(problem.knotVar(k, 1))] = kn.omega;
+    x0[u(problem.knotVar(k, 3))] = kn.s;
+    x0[u(problem.knotVar(k, 4))] = kn.v;
+    if (problem.positionVar(k) >= 0) {
+      x0[u(problem.positionVar(k))] = kn.xy.x();
+      x0[u(problem.positionVar(k)) + 1] = kn.xy.y();
+    }
+  }
+  for (std::size_t sw = 0; sw < g.eta.size(); ++sw) {  // kept where the planes meet
+    double lo = 0.0, hi = 1.0;
+    problem.etaRange(static_cast<int>(sw), &lo, &hi);
+    x0[u(problem.etaVar(static_cast<int>(sw)))] = std::clamp(g.eta[sw], lo, hi);
+  }
+  return x0;
+}
+
+}  // namespace planemap::runtime
