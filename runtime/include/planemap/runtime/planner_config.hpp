@@ -45,7 +45,7 @@ struct OptimizerConfig {
   double min_segment_duration_s = 0.2;  ///< [s]
   double max_segment_duration_s = 4.0;  ///< [s]; with max_segment_length_m it bounds the node spacing
   double nominal_speed_fraction = 0.5;  ///< the initial guess drives at this fraction of the limit
-  double max_turn_per_segment_rad = 1.0;  ///< the initial layout gives a segment at most this much turning
+  double max_turn_per_segment_rad = 2.0;  ///< the initial layout gives a segment at most this much turning
                                            ///< (and at most segment_length_m of travel) [rad]
   double guess_extra_clearance_m = 0.1;   ///< the initial path keeps d_s + clearance_margin_m + this where the
                                            ///< searched path has that much room [m]
