@@ -22,6 +22,8 @@ planemap_add_library(runtime SHARED SOURCES
   src/condensed_kkt.cpp
   src/condensed_aug_solver.cpp
   src/ipopt_solve.cpp
+  src/warm_start.cpp
+  src/planner_config.cpp
   src/planner.cpp)
 target_link_libraries(planemap_runtime PUBLIC planemap::common PRIVATE planemap_ipopt)
 target_link_options(planemap_runtime PRIVATE "LINKER:--exclude-libs,libipopt.a")

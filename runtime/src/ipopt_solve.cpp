@@ -23,9 +23,9 @@ using Ipopt::Number;
 
 class MsTnlp : public Ipopt::TNLP {
  public:
-  MsTnlp(const MsProblem& problem, const std::vector<double>& x0, std::chrono::steady_clock::time_point deadline,
+  MsTnlp(const MsProblem& problem, const IpoptStart& start, std::chrono::steady_clock::time_point deadline,
          bool exact_hessian)
-      : problem_(problem), x0_(x0), deadline_(deadline), exact_hessian_(exact_hessian) {}
+      : problem_(problem), start_(start), deadline_(deadline), exact_hessian_(exact_hessian) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = problem_.numVariables();
@@ -39,8 +39,18 @@ class MsTnlp : public Ipopt::TNLP {
     problem_.bounds(xl, xu, gl, gu);
     return true;
   }
-  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
-    if (init_x) std::copy(x0_.begin(), x0_.begin() + n, x);
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u, Index m,
+                          bool init_lambda, Number* lambda) override {
+    if (init_x) std::copy(start_.x.begin(), start_.x.begin() + n, x);
+    if (init_z) {
+      if (start_.z_l.size() != static_cast<std::size_t>(n) || start_.z_u.size() != static_cast<std::size_t>(n)) return false;
+      std::copy(start_.z_l.begin(), start_.z_l.end(), z_l);
+      std::copy(start_.z_u.begin(), start_.z_u.end(), z_u);
+    }
+    if (init_lambda) {
+      if (start_.lambda.size() != static_cast<std::size_t>(m)) return false;
+      std::copy(start_.lambda.begin(), start_.lambda.end(), lambda);
+    }
     return true;
   }
   bool eval_f(Index, const Number* x, bool, Number& f) override {
@@ -84,10 +94,13 @@ class MsTnlp : public Ipopt::TNLP {
     }
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
-                         const Number*, const Number*, Number obj, const Ipopt::IpoptData*,
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l, const Number* z_u, Index m,
+                         const Number*, const Number* lambda, Number obj, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     x_.assign(x, x + n);
+    z_l_.assign(z_l, z_l + n);
+    z_u_.assign(z_u, z_u + n);
+    lambda_.assign(lambda, lambda + m);
     objective_ = obj;
   }
 
@@ -103,10 +116,10 @@ class MsTnlp : public Ipopt::TNLP {
   }
 
   const MsProblem& problem_;
-  const std::vector<double>& x0_;
+  const IpoptStart& start_;
   std::chrono::steady_clock::time_point deadline_;
   bool exact_hessian_;
-  std::vector<double> x_;
+  std::vector<double> x_, z_l_, z_u_, lambda_;
   double objective_ = 0.0;
   int iterations_ = 0;
   double last_inf_pr_ = 0.0;
@@ -133,10 +146,10 @@ const char* describe(Ipopt::ApplicationReturnStatus s) {
 
 }  // namespace
 
-IpoptOutcome solveWithIpopt(const MsProblem& problem, const std::vector<double>& x0, const OptimizerConfig& config,
+IpoptOutcome solveWithIpopt(const MsProblem& problem, const IpoptStart& start, const OptimizerConfig& config,
                             std::chrono::steady_clock::time_point deadline) {
   IpoptOutcome out;
-  Ipopt::SmartPtr<MsTnlp> nlp = new MsTnlp(problem, x0, deadline, config.exact_hessian);
+  Ipopt::SmartPtr<MsTnlp> nlp = new MsTnlp(problem, start, deadline, config.exact_hessian);
   // No lock: Ipopt 3.14 is thread-safe as long as no Ipopt object is shared between threads
   // (each solve has its own application, NLP and solvers), and it serialises its calls into
   // the sequential MUMPS (the fallback, or the solver with condensed_kkt off) itself.
@@ -169,6 +182,18 @@ IpoptOutcome solveWithIpopt(const MsProblem& problem, const std::vector<double>&
   // (callgrind on multilayer low_to_high: 1.49 G -> 1.11 G) and change no iterate that matters.
   app->Options()->SetIntegerValue("mumps_scaling", 0);
   app->Options()->SetIntegerValue("min_refinement_steps", 0);
+  if (start.warm) {
+    // The previous solution shifted to the new start, its multipliers kept: start at a small
+    // barrier parameter and keep the point where it is (Ipopt otherwise pushes it 1e-2 into
+    // the bounds and resets the multipliers, which undoes most of what the warm start brings).
+    app->Options()->SetStringValue("warm_start_init_point", "yes");
+    app->Options()->SetNumericValue("warm_start_bound_push", 1e-9);
+    app->Options()->SetNumericValue("warm_start_bound_frac", 1e-9);
+    app->Options()->SetNumericValue("warm_start_slack_bound_push", 1e-9);
+    app->Options()->SetNumericValue("warm_start_slack_bound_frac", 1e-9);
+    app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
+    app->Options()->SetNumericValue("mu_init", config.warm_mu_init);
+  }
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.message = "Ipopt did not initialise";
     return out;
@@ -198,7 +223,10 @@ IpoptOutcome solveWithIpopt(const MsProblem& problem, const std::vector<double>&
   out.iterations = nlp->iterations_;
   out.objective = nlp->objective_;
   out.max_constraint_violation = nlp->last_inf_pr_;
-  out.x = nlp->x_.empty() ? x0 : nlp->x_;
+  out.x = nlp->x_.empty() ? start.x : nlp->x_;
+  out.z_l = nlp->z_l_;
+  out.z_u = nlp->z_u_;
+  out.lambda = nlp->lambda_;
   return out;
 }
 

@@ -18,12 +18,21 @@ struct IpoptOutcome {
   int iterations = 0;
   double objective = 0.0;
   double max_constraint_violation = 0.0;  ///< Ipopt's unscaled primal infeasibility
-  std::vector<double> x;
+  std::vector<double> x;                  ///< the last iterate
+  std::vector<double> z_l, z_u, lambda;   ///< its bound and constraint multipliers
   KktSolverStats kkt;  ///< what the condensed KKT solver did (zero with condensed_kkt off)
 };
 
+/// Where Ipopt starts: x, and for a warm start the multipliers too (Ipopt's warm-start
+/// initialisation then keeps them, with the bounds pushed in only 1e-9).
+struct IpoptStart {
+  std::vector<double> x;
+  bool warm = false;
+  std::vector<double> z_l, z_u, lambda;
+};
+
 /// Solves from x0. Thread-safe: solves on several threads run at once.
-IpoptOutcome solveWithIpopt(const MsProblem& problem, const std::vector<double>& x0, const OptimizerConfig& config,
+IpoptOutcome solveWithIpopt(const MsProblem& problem, const IpoptStart& start, const OptimizerConfig& config,
                             std::chrono::steady_clock::time_point deadline);
 
 }  // namespace planemap::runtime

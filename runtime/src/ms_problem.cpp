@@ -109,14 +109,18 @@ MsProblem::MsProblem(const Map& map, MsProblemSpec spec, const RobotLimits& limi
     rows_.push_back({RowKind::kArcLength, seg, N, 0, 0, 13});
     if (s.starts_part) rows_.push_back({RowKind::kEsdf, seg, 0, 0, 0, with_start});
     for (int i = 2; i <= N; i += 2) rows_.push_back({RowKind::kEsdf, seg, i, 0, 0, with_start});
-    // Node 0 repeats the previous segment's last node, except at the start (whose
-    // acceleration is free) and where a plane's part begins (the switch point obeys both
-    // planes' limits).
+    // Node 0 repeats the previous segment's last node, except where a plane's part begins (the
+    // switch point obeys both planes' limits) and at the start, whose acceleration is free:
+    // there only the acceleration row, the start's heading, yaw rate and speed being given (a
+    // row of them alone is a constant, which Ipopt cannot move and whose multiplier diverges
+    // when the start sits on the limit).
     for (int i = s.starts_part || seg == 0 ? 0 : 1; i <= N; ++i) {
       if (i % config_.dynamics_node_stride != 0 && i != N) continue;
-      for (int c = 0; c < 4; ++c) rows_.push_back({RowKind::kCoupling, seg, i, c, 0, 13});
+      const bool given = seg == 0 && i == 0;
+      if (!given)
+        for (int c = 0; c < 4; ++c) rows_.push_back({RowKind::kCoupling, seg, i, c, 0, 13});
       rows_.push_back({RowKind::kAccel, seg, i, 0, 0, 13});
-      if (s.stair) rows_.push_back({RowKind::kStair, seg, i, 0, 0, 13});
+      if (s.stair && !given) rows_.push_back({RowKind::kStair, seg, i, 0, 0, 13});
     }
   }
   for (std::size_t r = 0; r < rows_.size(); ++r) {

@@ -6,6 +6,7 @@
 
 #include "initial_guess.hpp"
 #include "ipopt_solve.hpp"
+#include "warm_start.hpp"
 #include "planemap/runtime/ms_problem.hpp"
 #include "planemap/runtime/speed_limit.hpp"
 
@@ -22,50 +23,12 @@ Vec2 toPlane(const Plane& p, const Vec3& world) { return (p.world_from_plane.inv
 
 }  // namespace
 
-Status validatePlannerConfig(const PlannerConfig& c) {
-  auto bad = [](const std::string& what) { return Status(StatusCode::kInvalidArgument, "planner config: " + what); };
-  const RobotLimits& r = c.robot;
-  const OptimizerConfig& o = c.optimizer;
-  if (!(r.v_max_mps > 0)) return bad("robot.v_max_mps must be > 0");
-  if (!(r.omega_max_radps > 0)) return bad("robot.omega_max_radps must be > 0");
-  if (!(r.accel_max_mps2 > 0)) return bad("robot.accel_max_mps2 must be > 0");
-  if (!(r.min_speed_ratio > 0 && r.min_speed_ratio <= 1)) return bad("robot.min_speed_ratio must be in (0, 1]");
-  if (!(r.rising_speed_ratio_at_30deg > 0 && r.rising_speed_ratio_at_30deg <= 1))
-    return bad("robot.rising_speed_ratio_at_30deg must be in (0, 1]");
-  if (!(r.declining_speed_ratio_at_30deg > 0 && r.declining_speed_ratio_at_30deg <= 1))
-    return bad("robot.declining_speed_ratio_at_30deg must be in (0, 1]");
-  if (!(r.stair_heading_max_rad > 0 && r.stair_heading_max_rad < M_PI / 2))
-    return bad("robot.stair_heading_max_rad must be in (0, pi/2)");
-  if (!(r.safety_distance_m > 0)) return bad("robot.safety_distance_m must be > 0");
-  if (!(r.endpoint_clearance_fraction > 0 && r.endpoint_clearance_fraction <= 1))
-    return bad("robot.endpoint_clearance_fraction must be in (0, 1]");
-  if (!(o.segment_length_m > 0)) return bad("optimizer.segment_length_m must be > 0");
-  if (!(o.max_segment_length_m >= o.segment_length_m)) return bad("optimizer.max_segment_length_m must be >= segment_length_m");
-  if (o.dynamics_node_stride < 1) return bad("optimizer.dynamics_node_stride must be >= 1");
-  if (o.min_segments_per_plane < 1) return bad("optimizer.min_segments_per_plane must be >= 1");
-  if (o.simpson_intervals < 2 || o.simpson_intervals % 2 || o.simpson_intervals > kMaxSimpsonIntervals)
-    return bad("optimizer.simpson_intervals must be even, >= 2 and <= " + std::to_string(kMaxSimpsonIntervals));
-  if (!(o.jerk_weight_yaw >= 0 && o.jerk_weight_arc >= 0 && o.jerk_weight_yaw + o.jerk_weight_arc > 0))
-    return bad("optimizer jerk weights must be >= 0 and not both 0");
-  if (!(o.time_weight > 0)) return bad("optimizer.time_weight must be > 0");
-  if (!(o.clearance_margin_m >= 0)) return bad("optimizer.clearance_margin_m must be >= 0");
-  if (!(o.max_switch_gap_m >= 0)) return bad("optimizer.max_switch_gap_m must be >= 0");
-  if (!(o.constraint_margin >= 0 && o.constraint_margin < 0.5)) return bad("optimizer.constraint_margin must be in [0, 0.5)");
-  if (!(o.min_segment_duration_s > 0 && o.max_segment_duration_s > o.min_segment_duration_s))
-    return bad("optimizer segment durations must satisfy 0 < min < max");
-  if (!(o.nominal_speed_fraction > 0 && o.nominal_speed_fraction <= 1))
-    return bad("optimizer.nominal_speed_fraction must be in (0, 1]");
-  if (!(o.check_tolerance >= 0)) return bad("optimizer.check_tolerance must be >= 0");
-  if (!(o.max_turn_per_segment_rad > 0)) return bad("optimizer.max_turn_per_segment_rad must be > 0");
-  if (!(o.guess_extra_clearance_m >= 0)) return bad("optimizer.guess_extra_clearance_m must be >= 0");
-  if (!(o.guess_max_radius_m > 0)) return bad("optimizer.guess_max_radius_m must be > 0");
-  if (o.max_iterations < 1) return bad("optimizer.max_iterations must be >= 1");
-  if (!(o.stall_objective_change >= 0) || o.stall_iterations < 1) return bad("optimizer stall settings must be >= 0 and >= 1");
-  if (!(o.tolerance > 0 && o.constraint_tolerance > 0)) return bad("optimizer tolerances must be > 0");
-  if (o.lbfgs_history < 1) return bad("optimizer.lbfgs_history must be >= 1");
-  if (!(c.locate.above_tolerance_m >= 0 && c.locate.below_tolerance_m >= 0)) return bad("locate tolerances must be >= 0");
-  return Status::Ok();
-}
+struct Planner::Start {
+  const InitialGuess* guess = nullptr;  // a cold start, or
+  const WarmStart* warm = nullptr;      // the previous solution shifted to the new start
+  const Shift* shift = nullptr;
+  const ShiftedStart* at = nullptr;
+};
 
 Planner::Planner(const Map& map, PlannerConfig config) : map_(map), config_(std::move(config)) {
   const Status s = validatePlannerConfig(config_);
@@ -150,8 +113,6 @@ PlanResult Planner::plan(const Query& q) const {
       line.push_back(p + 1 == parts ? goal.plane_xy : toPlane(pl, map_.vertices[static_cast<std::size_t>(sr.vertices[p])].position));
     }
   }
-  const OptimizerConfig& oc = config_.optimizer;
-  const RobotLimits& rl = config_.robot;
   const Plane& first = map_.planes[static_cast<std::size_t>(start.plane)];
   spec.start_xy = start.plane_xy;
   spec.goal_xy = goal.plane_xy;
@@ -165,18 +126,100 @@ PlanResult Planner::plan(const Query& q) const {
   const InitialGuess guess = makeInitialGuess(map_, guess_input, config_);
   spec.segments_per_part = guess.segments_per_part;
   spec.goal_theta = guess.goal_theta;
+  Start from;
+  from.guess = &guess;
+  optimise(q, spec, from, &result);
+  result.timings.optimize_ms = msSince(t0);
+  return result;
+}
+
+PlanResult Planner::replan(const Query& q, const PlanResult& previous) const {
+  const WarmStart* w = previous.warm_start.get();
+  const OptimizerConfig& oc = config_.optimizer;
+  auto same = [](const Pose& a, const Pose& b) {
+    return (a.position - b.position).norm() < 1e-6 && std::abs(std::remainder(a.yaw_rad - b.yaw_rad, 2 * M_PI)) < 1e-6;
+  };
+  if (!w || w->map != &map_ || previous.status != PlanStatus::kOk || !same(w->goal, q.goal) ||
+      !q.start.position.allFinite() || !std::isfinite(q.start.yaw_rad) || !std::isfinite(q.start_v_mps) ||
+      !std::isfinite(q.start_omega_radps) || Clock::now() > q.deadline)
+    return plan(q);
+  const auto t0 = Clock::now();
+  // Where the start lies on the previous trajectory: the nearest of its samples at 20 Hz, then
+  // refined to 1 ms by golden-section search around it.
+  const Trajectory& traj = previous.trajectory;
+  auto distance = [&](double t) { return (traj.sample(t).position - q.start.position).squaredNorm(); };
+  const int n = std::max(1, static_cast<int>(std::ceil(traj.duration() * 20.0)));
+  int best = 0;
+  for (int i = 1; i <= n; ++i)
+    if (distance(traj.duration() * i / n) < distance(traj.duration() * best / n)) best = i;
+  double lo = traj.duration() * std::max(0, best - 1) / n, hi = traj.duration() * std::min(n, best + 1) / n;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  while (hi - lo > 1e-3) {
+    const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+    if (distance(a) < distance(b)) hi = b;
+    else lo = a;
+  }
+  const double t_on = 0.5 * (lo + hi);
+  const State on = traj.sample(t_on);
+  const Plane& plane = map_.planes[static_cast<std::size_t>(on.plane)];
+  const Vec3 local = plane.world_from_plane.inverse() * q.start.position;
+  ShiftedStart at;
+  at.t0 = t_on;
+  at.xy = local.head<2>();
+  // θ of the start heading, unwrapped next to the trajectory's θ there.
+  const double theta_traj = on.heading_in_plane + planeYawOffset(plane.world_from_plane);
+  const double theta_start = headingInPlane(plane.world_from_plane, q.start.yaw_rad) + planeYawOffset(plane.world_from_plane);
+  at.theta = theta_traj + std::remainder(theta_start - theta_traj, 2 * M_PI);
+  at.omega = q.start_omega_radps;
+  at.v = q.start_v_mps;
+  const double heading_off = std::abs(std::remainder(q.start.yaw_rad - on.yaw, 2 * M_PI));
+  MsProblemSpec spec;
+  Shift shift;
+  if (std::sqrt(distance(t_on)) > oc.replan_max_offset_m || heading_off > oc.replan_max_yaw_offset_rad ||
+      std::abs(local.z()) > config_.locate.above_tolerance_m + config_.locate.below_tolerance_m ||
+      !shiftSpec(*w, at, oc.min_segment_duration_s, &spec, &shift))
+    return plan(q);
+  PlanResult result;
+  result.search = previous.search;
+  result.planes = spec.planes;
+  Start from;
+  from.warm = w;
+  from.shift = &shift;
+  from.at = &at;
+  optimise(q, spec, from, &result);
+  result.timings.optimize_ms = msSince(t0);
+  if (result.status != PlanStatus::kOk && result.status != PlanStatus::kTimedOut) {
+    PlanResult cold = plan(q);  // the shifted solution did not end ok: from scratch
+    cold.timings.optimize_ms += result.timings.optimize_ms;
+    return cold;
+  }
+  result.warm_started = true;
+  return result;
+}
+
+void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& start, PlanResult* out) const {
+  PlanResult& result = *out;
+  const OptimizerConfig& oc = config_.optimizer;
+  const RobotLimits& rl = config_.robot;
+  const std::size_t parts = spec.planes.size();
   IpoptOutcome outcome;
-  // Solves from x0 with the given rows and evaluates the result: end-of-part error, trajectory
-  // and its 50 Hz check.
+  std::shared_ptr<const MsProblem> solved;  // the problem of the outcome, for a later replan
+  // Solves from a starting point with the given rows and evaluates the result: end-of-part
+  // error, trajectory and its 50 Hz check.
   auto solve = [&](const OptimizerConfig& rows, const std::vector<double>* x_start) {
-    MsProblem problem(map_, spec, rl, rows);
+    auto problem_ptr = std::make_shared<MsProblem>(map_, spec, rl, rows);
+    const MsProblem& problem = *problem_ptr;
     result.segments = problem.numSegments();
     result.variables = problem.numVariables();
     result.constraints = problem.numConstraints();
-    const std::vector<double> x0 = x_start ? *x_start : initialPoint(problem, guess);
+    IpoptStart ipopt_start;
+    if (x_start) ipopt_start.x = *x_start;
+    else if (start.guess) ipopt_start.x = initialPoint(problem, *start.guess);
+    else ipopt_start = shiftedPoint(*start.warm, *start.shift, *start.at, problem);
     const int earlier_iterations = outcome.iterations;
     const KktSolverStats earlier_kkt = outcome.kkt;
-    outcome = solveWithIpopt(problem, x0, rows, q.deadline);
+    outcome = solveWithIpopt(problem, ipopt_start, rows, q.deadline);
+    solved = problem_ptr;
     outcome.iterations += earlier_iterations;
     outcome.kkt.condensed_factorizations += earlier_kkt.condensed_factorizations;
     outcome.kkt.fallback_factorizations += earlier_kkt.fallback_factorizations;
@@ -201,6 +244,7 @@ PlanResult Planner::plan(const Query& q) const {
     }
   };
   solve(oc, nullptr);
+  std::shared_ptr<const MsProblem> first_solved = solved;
   // The dynamics rows sit at every dynamics_node_stride-th node; where the trajectory between
   // them crosses a limit by more than repair_tolerance, solve again from this solution with
   // rows at every node.
@@ -218,16 +262,20 @@ PlanResult Planner::plan(const Query& q) const {
       const KktSolverStats kkt = outcome.kkt;
       result = first_result;
       outcome = first_outcome;
+      solved = first_solved;
       outcome.iterations = iterations;
       outcome.kkt = kkt;
       repair_note = " (a second solve with rows at every node did not finish)";
     }
   }
-  result.timings.optimize_ms = msSince(t0);
   result.iterations = outcome.iterations;
   result.kkt = outcome.kkt;
   result.length_m = result.trajectory.length();
   result.duration_s = result.trajectory.duration();
+  auto fail = [&](PlanStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+  };
   if (outcome.timed_out) return fail(PlanStatus::kTimedOut, "the deadline passed during the optimisation (" + std::to_string(outcome.iterations) + " Ipopt iterations)");
   // Where the last iterate is furthest from feasible: the shooting equalities (the trajectory
   // does not close) or the limits sampled at 50 Hz.
@@ -250,7 +298,15 @@ PlanResult Planner::plan(const Query& q) const {
   if (result.switch_gap_m > 0.01) msg << "; a plane switch jumps " << result.switch_gap_m << " m (a seam the map gives no meeting point on)";
   result.status = PlanStatus::kOk;
   result.message = msg.str();
-  return result;
+  auto warm = std::make_shared<WarmStart>();
+  warm->map = &map_;
+  warm->problem = solved;
+  warm->x = outcome.x;
+  warm->z_l = outcome.z_l;
+  warm->z_u = outcome.z_u;
+  warm->lambda = outcome.lambda;
+  warm->goal = q.goal;
+  result.warm_start = std::move(warm);
 }
 
 }  // namespace planemap::runtime

@@ -16,24 +16,31 @@ double polyD2(const Eigen::Matrix<double, 6, 1>& c, double t) {
   return ((20 * c[5] * t + 12 * c[4]) * t + 6 * c[3]) * t + 2 * c[2];
 }
 
-/// ∫_0^t ṡ (cos, sin)(θ − Δθ) dτ by composite Simpson with n (even) intervals.
-Vec2 integrate(const TrajectorySegment& s, double t, int n) {
-  if (t <= 0.0) return Vec2::Zero();
-  const double h = t / n;
-  Vec2 sum = Vec2::Zero();
-  for (int i = 0; i <= n; ++i) {
-    const double tau = i * h;
-    const double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
-    const double v = polyD1(s.arc, tau), phi = poly(s.theta, tau) - s.yaw_offset;
-    sum += w * v * Vec2(std::cos(phi), std::sin(phi));
-  }
-  return sum * (h / 3.0);
+/// The integrand ṡ (cos, sin)(θ − Δθ) at τ.
+Vec2 integrand(const TrajectorySegment& s, double tau) {
+  const double v = polyD1(s.arc, tau), phi = poly(s.theta, tau) - s.yaw_offset;
+  return v * Vec2(std::cos(phi), std::sin(phi));
 }
 
 }  // namespace
 
 Trajectory::Trajectory(std::vector<TrajectorySegment> segments, int simpson_intervals)
-    : segments_(std::move(segments)), simpson_intervals_(std::max(2, simpson_intervals + simpson_intervals % 2)) {}
+    : segments_(std::move(segments)), simpson_intervals_(std::max(2, simpson_intervals + simpson_intervals % 2)) {
+  // The cumulative Simpson integral at the even nodes, as the optimiser's shooting rows take it.
+  const int N = simpson_intervals_;
+  node_xy_.reserve(segments_.size() * static_cast<std::size_t>(N / 2 + 1));
+  for (const TrajectorySegment& s : segments_) {
+    const double h = s.duration / N;
+    Vec2 sum = Vec2::Zero(), f0 = integrand(s, 0.0);
+    node_xy_.push_back(sum);
+    for (int i = 2; i <= N; i += 2) {
+      const Vec2 f1 = integrand(s, (i - 1) * h), f2 = integrand(s, i * h);
+      sum += (h / 3.0) * (f0 + 4.0 * f1 + f2);
+      node_xy_.push_back(sum);
+      f0 = f2;
+    }
+  }
+}
 
 State Trajectory::sample(double t) const {
   State out;
@@ -42,9 +49,16 @@ State Trajectory::sample(double t) const {
   // The last segment that starts at or before t.
   auto it = std::upper_bound(segments_.begin(), segments_.end(), t,
                              [](double value, const TrajectorySegment& s) { return value < s.t0; });
-  const TrajectorySegment& s = it == segments_.begin() ? segments_.front() : *(it - 1);
+  const std::size_t k = it == segments_.begin() ? 0 : static_cast<std::size_t>(it - segments_.begin()) - 1;
+  const TrajectorySegment& s = segments_[k];
   const double tau = std::clamp(t - s.t0, 0.0, s.duration);
-  const Vec2 xy = s.start_xy + integrate(s, tau, simpson_intervals_);
+  // From the even node at or before τ, Simpson's rule over the rest (its two intervals at a node).
+  const int pairs = simpson_intervals_ / 2;
+  const double w = s.duration / pairs;  // a node pair's width
+  const int j = std::clamp(w > 0.0 ? static_cast<int>(tau / w) : 0, 0, pairs - 1);
+  const double a = j * w, r = tau - a;
+  Vec2 xy = s.start_xy + node_xy_[k * static_cast<std::size_t>(pairs + 1) + static_cast<std::size_t>(j)];
+  if (r > 0.0) xy += (r / 6.0) * (integrand(s, a) + 4.0 * integrand(s, a + 0.5 * r) + integrand(s, tau));
   out.t = t;
   out.plane = s.plane;
   out.position = s.world_from_plane * Vec3(xy.x(), xy.y(), 0.0);

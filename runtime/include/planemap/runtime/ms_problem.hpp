@@ -86,6 +86,15 @@ class MsProblem {
   /// Kind of each constraint row, for reporting.
   enum class RowKind : unsigned char { kShooting, kEsdf, kCoupling, kAccel, kStair, kArcLength };
   RowKind rowKind(int row) const { return rows_[static_cast<std::size_t>(row)].kind; }
+  /// What a row constrains: its kind, segment, Simpson node and variant (shooting x/y, coupling 0..3).
+  struct RowId {
+    RowKind kind;
+    int segment, node, variant;
+  };
+  RowId rowId(int row) const {
+    const Row& r = rows_[static_cast<std::size_t>(row)];
+    return {r.kind, r.segment, r.node, r.variant};
+  }
 
   Trajectory trajectory(const double* x) const;
   const MsProblemSpec& spec() const { return spec_; }

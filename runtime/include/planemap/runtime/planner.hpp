@@ -6,6 +6,7 @@
 //   PlanResult r = planner.plan(query);                       // thread-safe, const
 //   if (r.status == PlanStatus::kOk) State s = r.trajectory.sample(t);
 #include <chrono>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "planemap/common/status.hpp"
 #include "planemap/runtime/condensed_kkt.hpp"
 #include "planemap/runtime/graph_search.hpp"
+#include "planemap/runtime/ms_problem.hpp"
 #include "planemap/runtime/plan_status.hpp"
 #include "planemap/runtime/planner_config.hpp"
 #include "planemap/runtime/trajectory.hpp"
@@ -40,6 +42,8 @@ struct StageTimings {
   double optimize_ms = 0.0;
 };
 
+struct WarmStart;  // the solution a replan starts from (runtime/src/warm_start.hpp)
+
 struct PlanResult {
   PlanStatus status = PlanStatus::kInvalidInput;
   std::string message;
@@ -57,6 +61,8 @@ struct PlanResult {
   KktSolverStats kkt;             ///< the KKT systems: how many the condensed solver and MUMPS factorised
   double length_m = 0.0;
   double duration_s = 0.0;
+  bool warm_started = false;      ///< Planner::replan started from the previous solution (else planned afresh)
+  std::shared_ptr<const WarmStart> warm_start;  ///< this plan's solution, for Planner::replan (ok plans only)
 };
 
 /// The config is valid: positive limits, even Simpson intervals, ratios in (0, 1].
@@ -67,9 +73,22 @@ class Planner {
   /// Throws planemap::Error for an invalid config (validatePlannerConfig).
   explicit Planner(const Map& map, PlannerConfig config = {});
   PlanResult plan(const Query& query) const;
+  /// Replans from query.start, the control loop's state on the way, towards the same goal as
+  /// `previous` (an ok result of this planner): its solution, primal and multipliers, is shifted
+  /// to the start (the plane sequence, the segments from there on, the segment the start falls
+  /// in cut there) and Ipopt warm-started from it, with no new search; a start on the previous
+  /// trajectory converges in a few iterations. Plans afresh (plan(query)) when the goal differs,
+  /// the start is further than optimizer.replan_max_offset_m from the trajectory or off its
+  /// plane or heading, or the warm solve does not end ok. result.warm_started says which.
+  PlanResult replan(const Query& query, const PlanResult& previous) const;
   const PlannerConfig& config() const { return config_; }
 
  private:
+  struct Start;  // where the optimisation starts: an initial guess or a shifted solution
+  /// Optimises spec from `start`, solves again with rows at every node where the 50 Hz check
+  /// finds a limit crossed, and sets the result's trajectory, figures, status and message.
+  void optimise(const Query& q, const MsProblemSpec& spec, const Start& start, PlanResult* result) const;
+
   const Map& map_;
   PlannerConfig config_;
 };

@@ -45,7 +45,9 @@ class Trajectory {
 
   bool empty() const { return segments_.empty(); }
   double duration() const { return segments_.empty() ? 0.0 : segments_.back().t0 + segments_.back().duration; }
-  /// The state at time t (clamped into [0, duration()]); O(log segments), no allocation.
+  /// The state at time t (clamped into [0, duration()]); O(log segments), no allocation. The
+  /// position is the optimiser's Simpson integral: exact at its even nodes (kept from the
+  /// construction), Simpson's rule over the part of a node pair up to t in between.
   State sample(double t) const;
   const std::vector<TrajectorySegment>& segments() const { return segments_; }
   /// Length of the path [m] (∫|v| dt, by the same Simpson rule).
@@ -54,6 +56,7 @@ class Trajectory {
  private:
   std::vector<TrajectorySegment> segments_;
   int simpson_intervals_ = 8;
+  std::vector<Vec2> node_xy_;  ///< per segment, the integral from its start to each even Simpson node
 };
 
 /// World yaw, pitch and roll of a robot heading `heading_in_plane` on a plane (ZYX convention).

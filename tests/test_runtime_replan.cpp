@@ -1,0 +1,144 @@
+// Warm-started replanning (Planner::replan): the previous solution shifted to a start on its
+// trajectory reproduces that trajectory from there (the oracle: the shifted point's own
+// trajectory against the previous one), a control loop replanning at 10 Hz along a plan
+// converges in a few iterations each time and every plan holds every constraint, and a replan
+// that cannot start from the previous solution plans afresh.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "compiled_scene.hpp"
+#include "plan_checks.hpp"
+#include "planemap/runtime/planner.hpp"
+#include "warm_start.hpp"
+
+namespace planemap::runtime {
+namespace {
+
+using planemap::testing::checkPlan;
+using planemap::testing::compiledScene;
+using planemap::testing::queryOf;
+
+Query fromState(const Query& q, const State& s) {
+  Query re = q;
+  re.start.position = s.position;
+  re.start.yaw_rad = s.yaw;
+  re.start_v_mps = s.v;
+  re.start_omega_radps = s.omega;
+  return re;
+}
+
+// The shifted starting point, evaluated as a trajectory of the new problem, is the previous
+// trajectory from t0 on: the same states at every time after the cut segment (its knots, hence
+// its positions and polynomials, are the old ones), the start state at time 0, and the cut
+// segment's end where the old one ended.
+TEST(RuntimeReplan, TheShiftedSolutionIsThePreviousTrajectoryFromTheStart) {
+  const auto& c = compiledScene("multilayer");
+  const Planner planner(c.map);
+  const PlanResult first = planner.plan(queryOf(c.scene.queries.front()));
+  ASSERT_EQ(first.status, PlanStatus::kOk) << first.message;
+  const WarmStart& w = *first.warm_start;
+  for (double f : {0.05, 0.37, 0.81}) {
+    const double t0 = f * first.duration_s;
+    const State s = first.trajectory.sample(t0);
+    ShiftedStart at;
+    at.t0 = t0;
+    const Plane& plane = c.map.planes[static_cast<std::size_t>(s.plane)];
+    at.xy = (plane.world_from_plane.inverse() * s.position).head<2>();
+    at.theta = s.heading_in_plane + planeYawOffset(plane.world_from_plane);
+    // θ is unwrapped along the trajectory: take the old one at t0.
+    const TrajectorySegment* seg = nullptr;
+    for (const TrajectorySegment& ts : first.trajectory.segments())
+      if (ts.t0 <= t0) seg = &ts;
+    double th = 0.0;
+    for (int j = 5; j >= 0; --j) th = th * (t0 - seg->t0) + seg->theta[j];
+    at.theta = th;
+    at.omega = s.omega;
+    at.v = s.v;
+    MsProblemSpec spec;
+    Shift shift;
+    ASSERT_TRUE(shiftSpec(w, at, planner.config().optimizer.min_segment_duration_s, &spec, &shift)) << f;
+    const MsProblem fresh(c.map, spec, planner.config().robot, planner.config().optimizer);
+    const IpoptStart x = shiftedPoint(w, shift, at, fresh);
+    ASSERT_EQ(static_cast<int>(x.x.size()), fresh.numVariables());
+    ASSERT_EQ(static_cast<int>(x.lambda.size()), fresh.numConstraints());
+    const Trajectory t = fresh.trajectory(x.x.data());
+    const State s0 = t.sample(0.0);
+    EXPECT_LT((s0.position - s.position).norm(), 1e-9) << f;
+    EXPECT_NEAR(s0.v, s.v, 1e-9) << f;
+    EXPECT_NEAR(s0.omega, s.omega, 1e-9) << f;
+    const double cut = t.segments().front().duration;
+    EXPECT_NEAR(t.duration(), first.duration_s - t0, 1e-9) << f;
+    for (double dt = cut; dt <= t.duration(); dt += 0.37) {
+      const State a = t.sample(dt), b = first.trajectory.sample(t0 + dt);
+      ASSERT_LT((a.position - b.position).norm(), 1e-6) << f << " at " << dt;
+      ASSERT_NEAR(a.v, b.v, 1e-9) << f << " at " << dt;
+      ASSERT_NEAR(a.omega, b.omega, 1e-9) << f << " at " << dt;
+    }
+    // Every multiplier of a kept row is the old one (the same kind, node and variant of the
+    // same old segment); at least the shooting rows of every kept segment are kept.
+    int carried = 0;
+    for (double l : x.lambda) carried += l != 0.0;
+    EXPECT_GE(carried, 2 * (fresh.numSegments() - 1)) << f;
+  }
+}
+
+// A control loop at 10 Hz: the robot drives 0.1 s along the current plan, then replans from
+// where it is. Every replan starts from the previous solution, holds every constraint and
+// converges in a few iterations.
+TEST(RuntimeReplan, AControlLoopAtTenHertzConvergesInAFewIterations) {
+  for (const char* scene : {"multilayer", "building"}) {
+    const auto& c = compiledScene(scene);
+    const Planner planner(c.map);
+    const Query q = queryOf(c.scene.queries.front());
+    PlanResult current = planner.plan(q);
+    ASSERT_EQ(current.status, PlanStatus::kOk) << current.message;
+    int total = 0, most = 0;
+    const int cycles = 30;
+    for (int i = 0; i < cycles; ++i) {
+      const Query re = fromState(q, current.trajectory.sample(0.1));
+      const PlanResult next = planner.replan(re, current);
+      const std::string what = std::string(scene) + " replan " + std::to_string(i);
+      ASSERT_TRUE(next.warm_started) << what << ": " << next.message;
+      checkPlan(c.map, re, next, planner.config(), what);
+      const State s0 = next.trajectory.sample(0.0);
+      EXPECT_NEAR(s0.v, re.start_v_mps, 1e-6) << what;
+      EXPECT_NEAR(s0.omega, re.start_omega_radps, 1e-6) << what;
+      total += next.iterations;
+      most = std::max(most, next.iterations);
+      current = next;
+    }
+    std::printf("%s: %d replans, %.1f iterations on average, at most %d\n", scene, cycles, double(total) / cycles, most);
+    EXPECT_LE(total, 8 * cycles) << scene;
+  }
+}
+
+TEST(RuntimeReplan, PlansAfreshWhenThePreviousSolutionDoesNotApply) {
+  const auto& c = compiledScene("multilayer");
+  const Planner planner(c.map);
+  const Query q = queryOf(c.scene.queries.front());
+  const PlanResult first = planner.plan(q);
+  ASSERT_EQ(first.status, PlanStatus::kOk) << first.message;
+  // Another goal.
+  Query other = fromState(q, first.trajectory.sample(2.0));
+  other.goal = queryOf(c.scene.queries.back()).goal;
+  PlanResult r = planner.replan(other, first);
+  EXPECT_FALSE(r.warm_started);
+  checkPlan(c.map, other, r, planner.config(), "another goal");
+  // A start 1 m off the trajectory.
+  Query off = fromState(q, first.trajectory.sample(2.0));
+  off.start.position += Vec3(0.0, 1.0, 0.0);
+  off.start_v_mps = off.start_omega_radps = 0.0;
+  r = planner.replan(off, first);
+  EXPECT_FALSE(r.warm_started);
+  checkPlan(c.map, off, r, planner.config(), "start off the trajectory");
+  // No previous solution (a failed plan carries none).
+  PlanResult failed;
+  r = planner.replan(fromState(q, first.trajectory.sample(2.0)), failed);
+  EXPECT_FALSE(r.warm_started);
+  EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
+}
+
+}  // namespace
+}  // namespace planemap::runtime
