@@ -9,15 +9,21 @@ planemap_add_library(runtime SHARED SOURCES
   src/plan_status.cpp
   src/locate.cpp
   src/graph_search.cpp
+  src/drivable_path.cpp
+  src/initial_guess.cpp
   src/speed_limit.cpp
   src/esdf_lookup.cpp
   src/quintic_hermite.cpp
   src/trajectory.cpp
   src/trajectory_check.cpp
   src/ms_problem.cpp
+  src/ms_problem_eval.cpp
+  src/ms_problem_hessian.cpp
   src/condensed_kkt.cpp
   src/condensed_aug_solver.cpp
   src/ipopt_solve.cpp
+  src/warm_start.cpp
+  src/planner_config.cpp
   src/planner.cpp)
 target_link_libraries(planemap_runtime PUBLIC planemap::common PRIVATE planemap_ipopt)
 target_link_options(planemap_runtime PRIVATE "LINKER:--exclude-libs,libipopt.a")

@@ -40,13 +40,13 @@ struct System {
 /// barrier diagonals log-uniform in [10^-decades, 10^decades] on the bounded variables and the
 /// slacks.
 System realSystem(std::mt19937* rng, bool convex = true, double decades = 3.0) {
-  testing::MsFixture f;
+  planemap::testing::MsFixture f;
   f.config.convex_hessian = convex;
   const MsProblem p(f.map, f.spec, f.limits, f.config);
   const int n_full = p.numVariables(), m = p.numConstraints();
   std::vector<double> xl(static_cast<std::size_t>(n_full)), xu(xl.size()), gl(static_cast<std::size_t>(m)), gu(gl.size());
   p.bounds(xl.data(), xu.data(), gl.data(), gu.data());
-  const std::vector<double> x = testing::randomPoint(p, rng);
+  const std::vector<double> x = planemap::testing::randomPoint(p, rng);
   std::uniform_real_distribution<double> u(-1.0, 1.0), e(-decades, decades);
   std::vector<double> lambda(static_cast<std::size_t>(m));
   for (double& l : lambda) l = u(*rng);
@@ -236,7 +236,7 @@ TEST(CondensedKkt, ZeroHessianRowsOfFreePositionsNeedTheCongruence) {
   std::mt19937 rng(8);
   System s = realSystem(&rng);
   // Flat ESDF: the clearance rows no longer depend on the positions; no barrier term on them.
-  testing::MsFixture f;
+  planemap::testing::MsFixture f;
   const MsProblem p(f.map, f.spec, f.limits, f.config);
   std::vector<bool> is_position(static_cast<std::size_t>(s.pattern.n), false);
   {
@@ -317,9 +317,34 @@ TEST(CondensedKkt, ZeroPivotsAreReported) {
   EXPECT_EQ(bad.factor(v3), CondensedKkt::Factor::kBadValues);
 }
 
+// Ipopt's first systems have W = 0; the real W then comes with its own pattern, which setW
+// maps into the envelope the Jacobian spans without a new analysis (the factor is the same as
+// analysing with W from the start), and refuses when an entry lies outside it.
+TEST(CondensedKkt, SetWMapsIntoTheEnvelopeOrRefuses) {
+  std::mt19937 rng(17);
+  System s = realSystem(&rng);
+  KktPattern without_w = s.pattern;
+  without_w.w_row.clear();
+  without_w.w_col.clear();
+  CondensedKkt late, early;
+  late.analyse(without_w);
+  early.analyse(s.pattern);
+  ASSERT_TRUE(late.setW(s.pattern.w_row, s.pattern.w_col));
+  EXPECT_EQ(late.envelopeSize(), early.envelopeSize());
+  ASSERT_EQ(late.factor(s.values()), CondensedKkt::Factor::kOk);
+  ASSERT_EQ(early.factor(s.values()), CondensedKkt::Factor::kOk);
+  EXPECT_EQ(late.negativeEigenvalues(), early.negativeEigenvalues());
+  EXPECT_LT(solveError(&late, s, s.values(), &rng), 1e-6);
+  // An entry coupling the first and the last variable is far outside a banded envelope.
+  std::vector<int> rows = s.pattern.w_row, cols = s.pattern.w_col;
+  rows.push_back(s.pattern.n - 1);
+  cols.push_back(0);
+  EXPECT_FALSE(late.setW(rows, cols));
+}
+
 // Ordered in time, the envelope of a chain of segments grows linearly with the chain.
 TEST(CondensedKkt, EnvelopeIsBandedInTime) {
-  testing::MsFixture f;
+  planemap::testing::MsFixture f;
   std::mt19937 rng(3);
   std::vector<double> per_row;
   for (int segments : {2, 8, 32}) {

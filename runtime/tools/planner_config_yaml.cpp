@@ -52,6 +52,7 @@ const std::vector<Binding>& bindings() {
     PM_INT("optimizer.simpson_intervals", optimizer.simpson_intervals, 2, 64, "Simpson intervals per segment (even); constraints are imposed at its nodes");
     PM_INT("optimizer.dynamics_node_stride", optimizer.dynamics_node_stride, 1, 64, "speed, coupling, acceleration and stair rows at every this-th Simpson node (clearance rows at every even node)");
     PM_REAL("optimizer.repair_tolerance", optimizer.repair_tolerance, 0.0, 1.0, "a 50 Hz check finding a limit crossed by more than this fraction solves again, from that solution, with rows at every node");
+    PM_REAL("optimizer.check_tolerance", optimizer.check_tolerance, 0.0, 1.0, "a plan is ok only if every limit holds at 50 Hz to this fraction; beyond it the status is constraint_violated and the message names the limit, by how much, when and where");
     PM_REAL("optimizer.jerk_weight_yaw", optimizer.jerk_weight_yaw, 0.0, 1e6, "W for the yaw jerk [s^5/rad^2]");
     PM_REAL("optimizer.jerk_weight_arc", optimizer.jerk_weight_arc, 0.0, 1e6, "W for the arc-length jerk [s^5/m^2]");
     PM_REAL("optimizer.time_weight", optimizer.time_weight, 1e-6, 1e6, "epsilon_T, weight of the duration [1/s]");
@@ -61,6 +62,9 @@ const std::vector<Binding>& bindings() {
     PM_REAL("optimizer.min_segment_duration_s", optimizer.min_segment_duration_s, 1e-3, 10.0, "shortest segment [s]");
     PM_REAL("optimizer.max_segment_duration_s", optimizer.max_segment_duration_s, 0.1, 1000.0, "longest segment [s]");
     PM_REAL("optimizer.nominal_speed_fraction", optimizer.nominal_speed_fraction, 0.01, 1.0, "the initial guess drives at this fraction of the limit");
+    PM_REAL("optimizer.max_turn_per_segment_rad", optimizer.max_turn_per_segment_rad, 0.05, 6.3, "the initial layout gives a segment at most this much turning (and at most segment_length_m of travel): knots are spread evenly in travel plus turning [rad]");
+    PM_REAL("optimizer.guess_extra_clearance_m", optimizer.guess_extra_clearance_m, 0.0, 2.0, "the initial path (the searched grid path pulled tight, corners rounded) keeps d_s + clearance_margin_m + this from obstacles where the searched path has that much room [m]");
+    PM_REAL("optimizer.guess_max_radius_m", optimizer.guess_max_radius_m, 0.05, 20.0, "the initial path's corners are arcs of at most this radius [m]");
     PM_INT("optimizer.max_iterations", optimizer.max_iterations, 1, 100000, "Ipopt iteration limit");
     PM_REAL("optimizer.stall_objective_change", optimizer.stall_objective_change, 0.0, 1.0, "stop once the objective changes by less than this fraction ...");
     PM_INT("optimizer.stall_iterations", optimizer.stall_iterations, 1, 1000, "... for this many feasible iterates in a row");
@@ -68,10 +72,12 @@ const std::vector<Binding>& bindings() {
     PM_REAL("optimizer.constraint_tolerance", optimizer.constraint_tolerance, 1e-12, 1.0, "Ipopt constr_viol_tol (shooting residuals in m)");
     PM_INT("optimizer.lbfgs_history", optimizer.lbfgs_history, 1, 100, "limited-memory Hessian history");
     PM_BOOL("optimizer.convex_hessian", optimizer.convex_hessian, "each segment's Hessian block with its negative eigenvalues flipped, so that Ipopt needs no inertia correction; false: the plain Hessian");
-    PM_BOOL("optimizer.central_differences", optimizer.central_differences, "the Hessian's duration rows and columns (the only differenced part) by central differences of the analytic gradients (3 gradient evaluations per segment instead of 2); false: forward differences");
-    PM_BOOL("optimizer.exact_hessian", optimizer.exact_hessian, "Newton steps with the Hessian (analytic in the Hermite data, differenced in the durations); false: limited-memory BFGS");
+    PM_BOOL("optimizer.exact_hessian", optimizer.exact_hessian, "Newton steps with the analytic Hessian of the Lagrangian; false: limited-memory BFGS");
     PM_BOOL("optimizer.condensed_kkt", optimizer.condensed_kkt, "Ipopt's KKT systems condensed (slack and inequality rows eliminated) and factorised without pivoting in the trajectory's time order, MUMPS for any matrix where that fails; false: MUMPS for every system");
     PM_REAL("optimizer.kkt_pivot_tolerance", optimizer.kkt_pivot_tolerance, 0.0, 1e30, "a pivot of the condensed factorisation below this fraction of its row's largest entry fails it, and MUMPS factorises that matrix");
+    PM_REAL("optimizer.warm_mu_init", optimizer.warm_mu_init, 1e-12, 1.0, "a warm-started replan (Planner::replan) starts Ipopt's barrier parameter here");
+    PM_REAL("optimizer.replan_max_offset_m", optimizer.replan_max_offset_m, 0.0, 10.0, "Planner::replan shifts the previous solution to the new start only when that start lies this close to the previous trajectory, on its plane [m]; otherwise it plans afresh");
+    PM_REAL("optimizer.replan_max_yaw_offset_rad", optimizer.replan_max_yaw_offset_rad, 0.0, 3.2, "... and heads this close to the trajectory's heading there [rad]");
     PM_BOOL("optimizer.print_ipopt", optimizer.print_ipopt, "print Ipopt's own log");
 #undef PM_REAL
 #undef PM_INT

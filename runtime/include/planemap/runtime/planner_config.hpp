@@ -30,6 +30,8 @@ struct OptimizerConfig {
   int dynamics_node_stride = 2;     ///< speed, coupling, acceleration and stair rows at every this-th node
   double repair_tolerance = 0.005;  ///< a 50 Hz check finding a limit crossed by more than this fraction
                                     ///< solves again from that solution with rows at every node
+  double check_tolerance = 0.01;    ///< a plan is ok only if every limit holds at 50 Hz to this fraction;
+                                    ///< beyond it the result is constraint_violated, naming which and where
   double max_segment_length_m = 2.0;  ///< no segment may grow longer than this [m]
   int min_segments_per_plane = 2;   ///< each plane's part has at least this many segments
   int simpson_intervals = 16;       ///< Simpson intervals per segment (even); constraints are imposed at its nodes
@@ -43,21 +45,28 @@ struct OptimizerConfig {
   double min_segment_duration_s = 0.2;  ///< [s]
   double max_segment_duration_s = 4.0;  ///< [s]; with max_segment_length_m it bounds the node spacing
   double nominal_speed_fraction = 0.5;  ///< the initial guess drives at this fraction of the limit
+  double max_turn_per_segment_rad = 2.0;  ///< the initial layout gives a segment at most this much turning
+                                           ///< (and at most segment_length_m of travel) [rad]
+  double guess_extra_clearance_m = 0.1;   ///< the initial path keeps d_s + clearance_margin_m + this where the
+                                           ///< searched path has that much room [m]
+  double guess_max_radius_m = 1.0;        ///< the initial path's corners are arcs of at most this radius [m]
   int max_iterations = 500;
   double stall_objective_change = 1e-3;  ///< stop once the objective changes by less than this fraction ...
   int stall_iterations = 3;              ///< ... for this many feasible iterates in a row
   double tolerance = 1e-5;              ///< Ipopt's tol
   double constraint_tolerance = 1e-5;   ///< Ipopt's constr_viol_tol [m, normalised constraints]
   bool convex_hessian = true;           ///< each segment's Hessian block with its negative eigenvalues flipped (positive semidefinite)
-  bool central_differences = false;     ///< the Hessian's duration rows and columns by central differences (3 gradient evaluations per segment); false: forward (2)
-  bool exact_hessian = true;            ///< Newton steps with the Hessian (analytic in the Hermite data,
-                                        ///< differenced in the durations); false: Ipopt's limited-memory approximation
+  bool exact_hessian = true;            ///< Newton steps with the analytic Hessian; false: Ipopt's limited-memory approximation
   int lbfgs_history = 6;                ///< limited-memory Hessian history
   bool condensed_kkt = true;            ///< Ipopt's KKT systems condensed and factorised without pivoting in
                                         ///< time order (MUMPS where that fails); false: MUMPS for all
   double kkt_pivot_tolerance = 1e-13;   ///< a condensed pivot below this fraction of its row's largest entry
                                         ///< fails the factorisation (MUMPS takes that matrix)
   bool print_ipopt = false;             ///< Ipopt's own log on stdout
+  double warm_mu_init = 1e-5;           ///< a warm-started replan starts Ipopt's barrier here
+  double replan_max_offset_m = 0.3;     ///< Planner::replan shifts the previous solution only when the start lies
+                                        ///< this close to the previous trajectory (and on its plane) [m] ...
+  double replan_max_yaw_offset_rad = 0.35;  ///< ... and heads this close to it [rad]; else it plans afresh
 };
 
 struct PlannerConfig {
