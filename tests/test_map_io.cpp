@@ -158,16 +158,20 @@ TEST_F(MapIoTest, RefusesNonHdf5File) {
   EXPECT_NE(s.message().find("not an HDF5 file"), std::string::npos);
 }
 
-// Format 1.1 records up; a 1.0 file (no /:up) still loads, as z-up.
-TEST_F(MapIoTest, UpRoundTripsAndOlderFilesAreZUp) {
+// Format 1.1 records up and why each line is or is not joined; a 1.0 file (neither) still
+// loads, z-up and every line joined.
+TEST_F(MapIoTest, FormatOneOneFieldsRoundTripAndOlderFilesLoad) {
   Map map = makeTestMap();
   map.meta.up = Vec3(0.03, -0.02, 1.0).normalized();
+  map.connections[0].status = JoinStatus::kBlocked;
   ASSERT_TRUE(writeMap(map, path_).ok());
   Map loaded;
   ASSERT_TRUE(readMap(path_, &loaded).ok());
   EXPECT_EQ(loaded.meta.up, map.meta.up);
+  EXPECT_EQ(loaded.connections[0].status, JoinStatus::kBlocked);
   const hid_t f = openForEdit();
   ASSERT_GE(H5Adelete(f, "up"), 0);
+  ASSERT_GE(H5Ldelete(f, "/connections/status", H5P_DEFAULT), 0);
   const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
   const int version[2] = {1, 0};
   H5Awrite(a, H5T_NATIVE_INT, version);
@@ -176,6 +180,10 @@ TEST_F(MapIoTest, UpRoundTripsAndOlderFilesAreZUp) {
   const Status s = readMap(path_, &loaded);
   ASSERT_TRUE(s.ok()) << s.toString();
   EXPECT_EQ(loaded.meta.up, Vec3::UnitZ());
+  EXPECT_EQ(loaded.connections[0].status, JoinStatus::kJoined);
+  map.connections[0].status = static_cast<JoinStatus>(9);
+  EXPECT_EQ(writeMap(map, path_).code(), StatusCode::kOutOfRange);  // no such status
+  map.connections[0].status = JoinStatus::kJoined;
   map.meta.up = Vec3(0.5, 0.0, 0.5);
   EXPECT_EQ(writeMap(map, path_).code(), StatusCode::kOutOfRange);  // not a unit vector
 }

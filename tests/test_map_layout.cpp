@@ -20,8 +20,14 @@ TEST(MapLayout, ShippedLayoutParses) {
   const auto& layout = mapLayoutV1();
   EXPECT_GT(layout.size(), 20u);
   int datasets = 0;
-  for (const LayoutEntry& e : layout) datasets += e.kind == LayoutKind::kDataset ? 1 : 0;
-  EXPECT_EQ(datasets, 12);
+  std::vector<std::string> optional;
+  for (const LayoutEntry& e : layout) {
+    datasets += e.kind == LayoutKind::kDataset ? 1 : 0;
+    if (e.optional) optional.push_back(e.kind == LayoutKind::kAttribute ? e.path + ":" + e.name : e.path);
+  }
+  EXPECT_EQ(datasets, 13);
+  // What format 1.1 added, and only that, may be absent (a 1.0 file has none of it).
+  EXPECT_EQ(optional, (std::vector<std::string>{"/:up", "/connections/status"}));
 }
 
 TEST(MapLayout, SpecDocumentsEveryEntryWithItsDtypeAndShape) {
@@ -52,6 +58,7 @@ TEST(MapLayout, RefusesMalformedLayouts) {
   EXPECT_EQ(parseLayout("thing /a float64 [2] m world\n", &entries).code(), StatusCode::kBadFormat);
   EXPECT_EQ(parseLayout("attribute /a float64 scalar m -\n", &entries).code(), StatusCode::kBadFormat);
   EXPECT_EQ(parseLayout("group /a float64 - - -\n", &entries).code(), StatusCode::kBadFormat);
+  EXPECT_EQ(parseLayout("dataset /a float64 [2] m world sometimes\n", &entries).code(), StatusCode::kBadFormat);
   const Status ok = parseLayout("# c\ndataset /g/a int32 [N,2] - - # note\n", &entries);
   ASSERT_TRUE(ok.ok()) << ok.toString();
   ASSERT_EQ(entries.size(), 1u);

@@ -23,6 +23,17 @@ bool parsePlaneKind(const std::string& text, PlaneKind* kind) {
   return true;
 }
 
+const char* toString(JoinStatus status) {
+  switch (status) {
+    case JoinStatus::kJoined: return "joined";
+    case JoinStatus::kTooSteep: return "too steep";
+    case JoinStatus::kBlocked: return "line blocked";
+    case JoinStatus::kTooNarrow: return "robot does not fit";
+    case JoinStatus::kPlanesPart: return "planes part";
+  }
+  return "?";
+}
+
 const char* toString(CellState state) {
   switch (state) {
     case CellState::kUnknown: return "unknown";
@@ -105,6 +116,9 @@ Status validateMap(const Map& map) {
     if (c.plane_a == c.plane_b) return fail(StatusCode::kOutOfRange, name + " joins a plane to itself");
     if (!finite(c.endpoint0) || !finite(c.endpoint1)) {
       return fail(StatusCode::kNonFinite, "/connections/endpoints row " + std::to_string(i) + " is not finite");
+    }
+    if (static_cast<int>(c.status) >= kNumJoinStatuses) {
+      return fail(StatusCode::kOutOfRange, "/connections/status row " + std::to_string(i) + " is not a known status");
     }
   }
   const int num_connections = static_cast<int>(map.connections.size());

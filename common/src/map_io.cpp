@@ -131,7 +131,9 @@ void writeContents(H5::H5File& file, const Map& map, const MapWriteConfig& cfg) 
   H5::Group conn = createGroup(root, "connections");
   std::vector<int> pairs;
   std::vector<double> ends;
+  std::vector<std::uint8_t> status;
   for (const Connection& c : map.connections) {
+    status.push_back(static_cast<std::uint8_t>(c.status));
     pairs.push_back(c.plane_a);
     pairs.push_back(c.plane_b);
     for (int k = 0; k < 3; ++k) ends.push_back(c.endpoint0[k]);
@@ -141,6 +143,7 @@ void writeContents(H5::H5File& file, const Map& map, const MapWriteConfig& cfg) 
   writeDataset(conn, "planes", H5::PredType::STD_I32LE, H5::PredType::NATIVE_INT, {nc, 2}, pairs.data(), cfg);
   writeDataset(conn, "endpoints", H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE, {nc, 2, 3}, ends.data(),
                cfg);
+  writeDataset(conn, "status", H5::PredType::STD_U8LE, H5::PredType::NATIVE_UINT8, {nc}, status.data(), cfg);
 
   H5::Group graph = createGroup(root, "graph");
   std::vector<double> vpos;
@@ -272,7 +275,10 @@ void checkEntry(H5::H5File& file, const LayoutEntry& e, const std::string& path,
     return;
   }
   // Dataset.
-  if (!H5Lexists(file.getId(), path.c_str(), H5P_DEFAULT)) failRead(StatusCode::kMissingData, "dataset " + path + " is missing");
+  if (!H5Lexists(file.getId(), path.c_str(), H5P_DEFAULT)) {
+    if (e.optional) return;
+    failRead(StatusCode::kMissingData, "dataset " + path + " is missing");
+  }
   H5O_info_t info;
   if (H5Oget_info_by_name(file.getId(), path.c_str(), &info, H5P_DEFAULT) < 0 || info.type != H5O_TYPE_DATASET) {
     failRead(StatusCode::kBadShape, path + " is not a dataset");
@@ -421,12 +427,17 @@ void readContents(H5::H5File& file, Map* out) {
   std::vector<double> ends(6 * nc);
   readDataset(file, "/connections/planes", H5::PredType::NATIVE_INT, pairs.data(), pairs.size());
   readDataset(file, "/connections/endpoints", H5::PredType::NATIVE_DOUBLE, ends.data(), ends.size());
+  // Format 1.1 says why a line has no vertex; a 1.0 file's lines are joined if one lies on them.
+  const bool has_status = H5Lexists(file.getId(), "/connections/status", H5P_DEFAULT) > 0;
+  std::vector<std::uint8_t> status(nc, static_cast<std::uint8_t>(JoinStatus::kJoined));
+  if (has_status) readDataset(file, "/connections/status", H5::PredType::NATIVE_UINT8, status.data(), status.size());
   for (std::size_t i = 0; i < nc; ++i) {
     Connection c;
     c.plane_a = pairs[2 * i];
     c.plane_b = pairs[2 * i + 1];
     c.endpoint0 = Vec3(ends[6 * i], ends[6 * i + 1], ends[6 * i + 2]);
     c.endpoint1 = Vec3(ends[6 * i + 3], ends[6 * i + 4], ends[6 * i + 5]);
+    c.status = static_cast<JoinStatus>(status[i]);
     map.connections.push_back(c);
   }
   const std::size_t nv = extentElements(file, "/graph/vertex_positions", 0);

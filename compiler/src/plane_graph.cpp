@@ -20,6 +20,14 @@ double esdfAt(const Plane& p, const Vec3& x) {
   return p.grid.esdf_m[p.grid.index(r, c)];
 }
 
+/// State of the cell under world point x in plane p; Unknown outside the grid.
+CellState stateAt(const Plane& p, const Vec3& x) {
+  const Vec3 q = p.world_from_plane.inverse() * x;
+  int r, c;
+  if (!p.grid.cellOf(q.head<2>(), &r, &c)) return CellState::kUnknown;
+  return p.grid.state(r, c);
+}
+
 }  // namespace
 
 GraphStats buildPlaneGraph(Map* map, const GraphConfig& config, const RobotConfig& robot) {
@@ -28,11 +36,12 @@ GraphStats buildPlaneGraph(Map* map, const GraphConfig& config, const RobotConfi
   map->edges.clear();
   const double clearance = robot.safety_distance_m;
   for (std::size_t ci = 0; ci < map->connections.size(); ++ci) {
-    const Connection& con = map->connections[ci];
+    Connection& con = map->connections[ci];
     const Plane& a = map->planes[static_cast<std::size_t>(con.plane_a)];
     const Plane& b = map->planes[static_cast<std::size_t>(con.plane_b)];
     if (std::max(a.inclination_rad, b.inclination_rad) > robot.max_slope_deg * M_PI / 180.0) {
       ++stats.connections_too_steep;
+      con.status = JoinStatus::kTooSteep;
       continue;
     }
     // Only where the robot can switch planes (all of a crease; the stretch of a seam where the
@@ -40,6 +49,7 @@ GraphStats buildPlaneGraph(Map* map, const GraphConfig& config, const RobotConfi
     double lo = 0.0, hi = 1.0;
     if (!switchGate(a.world_from_plane, b.world_from_plane, con.endpoint0, con.endpoint1, config.max_switch_gap_m, &lo, &hi)) {
       ++stats.connections_without_vertex;
+      con.status = JoinStatus::kPlanesPart;
       continue;
     }
     const Vec3 dir = con.endpoint1 - con.endpoint0;
@@ -47,7 +57,7 @@ GraphStats buildPlaneGraph(Map* map, const GraphConfig& config, const RobotConfi
     const double half = 0.5 * (hi - lo) * dir.norm();
     const Vec3 u = dir.normalized();
     const double step = std::min(config.vertex_step_m, std::max(1e-3, 0.25 * half));
-    bool found = false;
+    bool found = false, occupied = false;
     for (double s = 0.0; s <= half + 1e-9 && !found; s += step) {
       for (double sign : {1.0, -1.0}) {
         const Vec3 x = mid + sign * s * u;
@@ -56,9 +66,11 @@ GraphStats buildPlaneGraph(Map* map, const GraphConfig& config, const RobotConfi
           found = true;
           break;
         }
+        occupied = occupied || stateAt(a, x) == CellState::kOccupied || stateAt(b, x) == CellState::kOccupied;
         if (s == 0.0) break;
       }
     }
+    con.status = found ? JoinStatus::kJoined : occupied ? JoinStatus::kBlocked : JoinStatus::kTooNarrow;
     if (!found) ++stats.connections_without_vertex;
   }
   for (std::size_t pi = 0; pi < map->planes.size(); ++pi) {

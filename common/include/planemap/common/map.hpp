@@ -69,12 +69,24 @@ struct Plane {
   double offset() const { return normal().dot(world_from_plane.translation()); }
 };
 
+/// Whether the robot the map was compiled for can cross a connection line, and if not why.
+enum class JoinStatus : std::uint8_t {
+  kJoined = 0,      ///< a graph vertex lies on it
+  kTooSteep = 1,    ///< a plane is steeper than the robot climbs
+  kBlocked = 2,     ///< obstacles lie along it: no point with the clearance in both planes
+  kTooNarrow = 3,   ///< nothing blocks it, but nowhere is there the clearance the robot keeps
+  kPlanesPart = 4,  ///< the two planes never come within the switch gap of each other on it
+};
+constexpr int kNumJoinStatuses = 5;
+const char* toString(JoinStatus status);
+
 /// A connection line between two planes: both planes are traversable along it.
 struct Connection {
   int plane_a = 0;
   int plane_b = 0;
   Vec3 endpoint0 = Vec3::Zero();  ///< world [m]
   Vec3 endpoint1 = Vec3::Zero();  ///< world [m]
+  JoinStatus status = JoinStatus::kJoined;  ///< format 1.1; older files: joined if a vertex is on it
 };
 
 /// A graph vertex: a feasible point on a connection line.
