@@ -10,6 +10,7 @@ planemap_add_library(common SOURCES
   src/map_layout.cpp
   src/map_io.cpp
   src/geometry.cpp
+  src/map_explain.cpp
   src/grid_search.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/map_layout_text.cpp")
 target_include_directories(planemap_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)

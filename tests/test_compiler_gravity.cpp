@@ -6,7 +6,7 @@
 #include <cmath>
 #include <set>
 
-#include "graph_reach.hpp"
+#include "planemap/common/map_explain.hpp"
 #include "planemap/compiler/pipeline.hpp"
 #include "planemap/compiler/stages.hpp"
 #include "scene.hpp"

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <set>
 
-#include "graph_reach.hpp"
+#include "planemap/common/map_explain.hpp"
 #include "planemap/compiler/pipeline.hpp"
 #include "shared_data.hpp"
 

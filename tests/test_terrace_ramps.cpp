@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "graph_reach.hpp"
+#include "planemap/common/map_explain.hpp"
 #include "planemap/compiler/config.hpp"
 #include "planemap/compiler/pipeline.hpp"
 

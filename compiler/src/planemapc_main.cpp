@@ -18,6 +18,7 @@
 #include "planemap/compiler/cloud_io.hpp"
 #include "file_output.hpp"
 #include "planemap/version.hpp"
+#include "planemapc_explain.hpp"
 
 namespace pc = planemap::compiler;
 using planemap::Status;
@@ -121,7 +122,9 @@ nlohmann::json inspectJson(const std::string& path, const planemap::Map& map, co
   }
   j["connections"] = nlohmann::json::array();
   for (const planemap::Connection& c : map.connections) {
-    j["connections"].push_back({{"planes", {c.plane_a, c.plane_b}}, {"endpoints", {vec3(c.endpoint0), vec3(c.endpoint1)}}});
+    j["connections"].push_back({{"planes", {c.plane_a, c.plane_b}},
+                                {"endpoints", {vec3(c.endpoint0), vec3(c.endpoint1)}},
+                                {"status", planemap::toString(c.status)}});
   }
   nlohmann::json vertices = nlohmann::json::array(), edges = nlohmann::json::array();
   for (const planemap::GraphVertex& v : map.vertices) vertices.push_back({{"connection", v.connection}, {"position", vec3(v.position)}});
@@ -156,7 +159,8 @@ int runInspect(const std::string& path, bool json) {
   }
   for (std::size_t i = 0; i < map.connections.size(); ++i) {
     const planemap::Connection& c = map.connections[i];
-    std::printf("  connection %2zu  planes %d-%d  length %.2f m\n", i, c.plane_a, c.plane_b, (c.endpoint1 - c.endpoint0).norm());
+    std::printf("  connection %2zu  planes %d-%d  length %.2f m  %s\n", i, c.plane_a, c.plane_b, (c.endpoint1 - c.endpoint0).norm(),
+                planemap::toString(c.status));
   }
   return 0;
 }
@@ -188,6 +192,16 @@ int main(int argc, char** argv) {
   inspect->add_option("map", map_path, "map file")->required();
   inspect->add_flag("--json", json, "print JSON");
   inspect->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+
+  std::string explain_from, explain_to;
+  CLI::App* explain = app.add_subcommand("explain", "why two places are not joined: the nearest pair of planes on the way "
+                                                    "that touch but are not connected, and the reason; exit 0 if the "
+                                                    "two are joined, 2 if not, 1 on an error");
+  explain->add_option("map", map_path, "map file")->required();
+  explain->add_option("--from", explain_from, "a point x,y,z on the map")->required();
+  explain->add_option("--to", explain_to, "another point x,y,z")->required();
+  explain->add_flag("--json", json, "print JSON");
+  explain->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
 
   CLI::App* validate = app.add_subcommand("validate", "check a map file; exit 0 if it is good");
   validate->add_option("map", map_path, "map file")->required();
@@ -297,6 +311,14 @@ int main(int argc, char** argv) {
     return runBuild(inputs, output, config_file, sets, verbose, quiet, stats_path);
   }
   if (inspect->parsed()) return runInspect(map_path, json);
+  if (explain->parsed()) {
+    std::string text;
+    bool joined = false;
+    const Status s = pc::explainCommand(map_path, explain_from, explain_to, json, &text, &joined);
+    if (!s.ok()) return fail(s.message());
+    std::printf("%s", text.c_str());
+    return joined ? 0 : 2;  // like diff: 0 joined, 2 not joined, 1 an error
+  }
   if (validate->parsed()) {
     planemap::Map map;
     const Status s = planemap::readMap(map_path, &map);

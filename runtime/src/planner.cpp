@@ -6,6 +6,7 @@
 
 #include "initial_guess.hpp"
 #include "ipopt_solve.hpp"
+#include "planemap/common/map_explain.hpp"
 #include "warm_start.hpp"
 #include "planemap/runtime/ms_problem.hpp"
 #include "planemap/runtime/speed_limit.hpp"
@@ -77,9 +78,17 @@ PlanResult Planner::plan(const Query& q) const {
     return fail(search_status, "the start is inside an obstacle or closer than the safety distance to one");
   if (search_status == PlanStatus::kGoalOccupied)
     return fail(search_status, "the goal is inside an obstacle or closer than the safety distance to one");
-  if (search_status != PlanStatus::kOk)
-    return fail(search_status, "no path: the start's plane " + std::to_string(start.plane) + " and the goal's plane " +
-                                   std::to_string(goal.plane) + " are not connected through the plane graph");
+  if (search_status == PlanStatus::kNoValidPath) {
+    // Why: the nearest pair of planes on the way that touch but are not joined.
+    ExplainConfig ec;
+    ec.safety_distance_m = config_.robot.safety_distance_m;
+    const RouteExplanation why = explainRoute(map_, start.plane, goal.plane, ec);
+    return fail(search_status, "no path: " + (why.joined ? "the start's plane " + std::to_string(start.plane) +
+                                                               " and the goal's plane " + std::to_string(goal.plane) +
+                                                               " are joined, but no in-plane path keeps the clearance"
+                                                         : why.summary));
+  }
+  if (search_status != PlanStatus::kOk) return fail(search_status, "no path");
   result.planes = result.search.planes;
   if (Clock::now() > q.deadline) return fail(PlanStatus::kTimedOut, "the deadline passed during the search");
 

@@ -20,7 +20,7 @@ check "PLY input works too" '[ -s "$dir/q.pmap" ]'
 check "same input, same map bytes" '"$bin" build "$dir/platform.pcd" -o "$dir/p2.pmap" -q && cmp -s "$dir/p.pmap" "$dir/p2.pmap"'
 mkdir "$dir/pics"
 check "render writes a states and an ESDF picture per plane" '"$bin" render "$dir/p.pmap" -o "$dir/pics" >/dev/null && [ -s "$dir/pics/plane_00_states.png" ] && [ -s "$dir/pics/plane_00_esdf.png" ]'
-for sub in build inspect validate render config; do
+for sub in build inspect validate render config explain; do
   check "$sub --help" '"$bin" $sub --help | grep -qi usage'
   check "$sub --version" '"$bin" $sub --version | grep -q "^planemapc [0-9]"'
 done
@@ -54,6 +54,17 @@ expect_error "implausible --up" "60 deg" build "$dir/platform.pcd" -o "$dir/out.
 "$bin" build "$dir/platform.pcd" -o "$dir/u.pmap" --up 0,0,1 > "$dir/up.log"
 check "--up is used and said" 'grep -q "^level .*(given)" "$dir/up.log"'
 expect_error "output folder missing" "does not exist" build "$dir/platform.pcd" -o "$dir/no/dir/out.pmap"
+# explain: joined places exit 0; a robot that takes neither the ramp (12 deg) nor the stair
+# (28 deg) gets exit 2 and the reason; bad points are one-line errors.
+out=$("$bin" explain "$dir/p.pmap" --from 2,5,0 --to 14,4,1.6); rc=$?
+check "explain: ground and platform are joined" '[ $rc -eq 0 ] && printf "%s" "$out" | grep -q "are joined"'
+"$bin" build "$dir/platform.pcd" -o "$dir/flat.pmap" -q --set robot.max_slope_deg=10
+out=$("$bin" explain "$dir/flat.pmap" --from 2,5,0 --to 14,4,1.6); rc=$?
+check "explain: a 10 deg robot is told the ramp is too steep (exit 2)" '[ $rc -eq 2 ] && printf "%s" "$out" | head -1 | grep -q "too steep"'
+"$bin" explain "$dir/flat.pmap" --from 2,5,0 --to 14,4,1.6 --json > "$dir/e.json"
+check "explain --json has the documented keys" 'for k in from_plane to_plane joined summary start_side goal_side pairs planes connection reason where gap_m; do grep -q "\"$k\"" "$dir/e.json" || exit 1; done && grep -q "\"joined\": false" "$dir/e.json"'
+expect_error "explain: malformed point" "is not x,y,z" explain "$dir/p.pmap" --from 2,5 --to 14,4,1.6
+expect_error "explain: point on no plane" "on no plane" explain "$dir/p.pmap" --from 2,5,0 --to 14,4,9
 printf 'not a map' > "$dir/junk.pmap"
 err=$("$bin" validate "$dir/junk.pmap" 2>&1); rc=$?
 check "validate refuses junk" '[ $rc -ne 0 ] && printf "%s" "$err" | grep -q "not an HDF5 file"'
