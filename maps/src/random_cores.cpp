@@ -69,7 +69,8 @@ StairCore randomCore(Random& rng, const RandomBuildingConfig& config, double sto
   }
   const double riser = c.tread_m * std::tan(alpha);
   const int m = c.legs();
-  c.risers = std::max(4 * m, static_cast<int>(std::lround(storey_height_m / riser / m)) * m);
+  // Whole risers per leg, rounded up so that no riser exceeds the one drawn (nor max_riser_m).
+  c.risers = std::max(4 * m, static_cast<int>(std::ceil(storey_height_m / riser / m - 1e-9)) * m);
   c.riser_m = storey_height_m / c.risers;
   c.width_m = rng.chance(0.75) ? rng.uniform(config.min_stair_width_m, std::min(1.8, config.max_stair_width_m))
                                : rng.uniform(std::min(1.8, config.max_stair_width_m), config.max_stair_width_m);
