@@ -16,6 +16,7 @@ planemap_add_library(compiler SHARED SOURCES
   src/sha256.cpp
   src/preanalyse.cpp
   src/gravity.cpp
+  src/level_layers.cpp
   src/region_growing.cpp
   src/plane_fit.cpp
   src/classify_planes.cpp

@@ -4,7 +4,10 @@ include(GoogleTest)
 set(PLANEMAP_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real point clouds (../shared/data)")
 
 function(planemap_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -12,7 +15,7 @@ function(planemap_add_test name)
     PLANEMAP_BINARY_DIR="${PROJECT_BINARY_DIR}"
     PLANEMAP_SHARED_DATA_DIR="${PLANEMAP_SHARED_DATA_DIR}")
   planemap_set_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
 planemap_add_test(test_map_io SOURCES test_map_io.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
@@ -20,6 +23,7 @@ planemap_add_test(test_map_layout SOURCES test_map_layout.cpp LIBS planemap::com
 planemap_add_test(test_geometry SOURCES test_geometry.cpp LIBS planemap::common)
 planemap_add_test(test_grid_search SOURCES test_grid_search.cpp LIBS planemap::common)
 planemap_add_test(test_scenes SOURCES test_scenes.cpp LIBS planemap_scenes)
+planemap_add_test(test_random_building SOURCES test_random_building.cpp LIBS planemap_scenes)
 
 # Command-line behaviour and the installed package, as a user meets them.
 add_test(NAME cli_scenes COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_scenes_cli.sh" $<TARGET_FILE:planemap-scenes>)
@@ -60,6 +64,8 @@ if(TARGET planemap_compiler)
     add_executable(planemap-bench-generalise bench/bench_generalise.cpp)
     target_link_libraries(planemap-bench-generalise PRIVATE planemap_sweep)
     planemap_set_warnings(planemap-bench-generalise)
+    planemap_add_test(test_generalise SOURCES test_generalise.cpp LIBS planemap_sweep TIMEOUT 2400)
+    planemap_add_test(test_compiler_layers SOURCES test_compiler_layers.cpp LIBS planemap_sweep)
     add_executable(planemap-bench-plan bench/bench_plan.cpp)
     target_link_libraries(planemap-bench-plan PRIVATE planemap::runtime planemap::compiler planemap_scenes)
     planemap_set_warnings(planemap-bench-plan)

@@ -142,6 +142,7 @@ BuildingResult evaluateBuilding(std::uint64_t seed, const SweepOptions& options)
     counted[t] = tp.observed_fraction >= kMinObserved && tp.area_m2 >= kMinAreaM2 &&
                  tp.area_m2 * tp.observed_fraction * b.sample.density_per_m2 >= kMinPoints;
     r.truth_planes += counted[t] ? 1 : 0;
+    if (counted[t]) ++r.truth_by_role[role(tp)];
   }
   // A query is asked of the map if its goal is reachable through planes the scan saw (a flight
   // with a dozen points on it cannot be found by anything).
@@ -217,6 +218,7 @@ BuildingResult evaluateBuilding(std::uint64_t seed, const SweepOptions& options)
       fail("plane misfit: " + role(tp), tp.name + ": normal " + fmt(ang, 1) + " deg, offset " + fmt(off, 3) + " m");
     } else {
       ++r.planes_found;
+      ++r.found_by_role[role(tp)];
     }
   }
   // Map planes: true if most of their Safe cells lie on a truth plane.

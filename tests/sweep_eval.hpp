@@ -4,6 +4,7 @@
 // and its queries searched and planned. Used by test_generalise (a fixed set of seeds, rates
 // asserted) and planemap-bench-generalise (scripts/bench generalise: the 200-building sweep).
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,8 @@ struct BuildingResult {
   // more), and the map's of at least 1 m^2 Safe.
   int truth_planes = 0, planes_found = 0;
   int map_planes = 0, map_planes_true = 0;
+  /// The same per role: floor, landing, yard, platform, roof, stair, ramp.
+  std::map<std::string, int> truth_by_role, found_by_role;
   // Connections a robot can cross between observed planes, found (a line within 0.15 m) and
   // joined in the graph (with a vertex); joins the truth does not have.
   int truth_connections = 0, connections_found = 0, connections_joined = 0, false_joins = 0;

@@ -251,11 +251,14 @@ MergeCounts mergePlanes(const AnalysedCloud& cloud, const MergeConfig& config, c
   //    loses half a tread to each flight): it stays down to min_landing_area_m2.
   {
     const std::vector<bool> landing = landingsAtFlightEnds(cloud, tp, classify);
+    // Areas on cells no finer than the points: on a scan of a few points per m^2 a 0.1 m cell
+    // holds at most one point, and an 11 m^2 landing of 100 points measured 1 m^2.
+    const double area_cell = std::max(kAreaCellM, 2.5 * detail::medianSpacing(cloud));
     std::vector<PlaneCandidate> kept;
     for (std::size_t k = 0; k < tp.size(); ++k) {
       PlaneCandidate& p = tp[k];
       const double min_area = landing[k] ? classify.min_landing_area_m2 : classify.min_plane_area_m2;
-      if (detail::projectedArea(cloud, p, kAreaCellM) < min_area || planeWidth(cloud, p) < classify.min_plane_width_m) {
+      if (detail::projectedArea(cloud, p, area_cell) < min_area || planeWidth(cloud, p) < classify.min_plane_width_m) {
         planes->clutter.insert(planes->clutter.end(), p.indices.begin(), p.indices.end());
       } else {
         kept.push_back(std::move(p));

@@ -96,6 +96,10 @@ std::vector<Binding> bindings() {
   PM_INT("stairs.min_median_tread_points", stairs.min_median_tread_points, 1, 100000, "a flight chained from level patches of the unsegmented points has a median tread of at least this many points (noise on a slab and its underside forms patches of about a dozen, a riser apart)");
   PM_REAL("stairs.min_flight_area_m2", stairs.min_flight_area_m2, 0.0, 1000.0, "a stair flight covers at least this much [m^2]");
   PM_REAL("stairs.min_fill_ratio", stairs.min_fill_ratio, 0.0, 1.0, "... and fills this fraction of its bounding rectangle");
+  PM_REAL("layers.cell_spacings", layers.cell_spacings, 1.0, 100.0, "level layers (floors whose normals a sparse scan blurred with their slab's underside, found again in the clutter by height): columns this many median point spacings wide ...");
+  PM_REAL("layers.min_cell_m", layers.min_cell_m, 0.01, 10.0, "... and at least this wide [m]");
+  PM_REAL("layers.height_tol_m", layers.height_tol_m, 0.001, 1.0, "points of a column this close in height form a layer; layers of neighbouring columns this close join [m]");
+  PM_INT("layers.min_points", layers.min_points, 3, 1000000, "a layer of at least this many points (and classify's area and width) becomes a floor plane");
   PM_REAL("merge.coplanar_angle_deg", merge.coplanar_angle_deg, 0.0, 45.0, "coplanar planes: normals within this [deg]");
   PM_REAL("merge.coplanar_offset_m", merge.coplanar_offset_m, 0.0, 1.0, "coplanar planes: offsets within this [m]");
   PM_REAL("merge.adjacency_m", merge.adjacency_m, 0.01, 5.0, "coplanar planes whose points come this close are merged [m]");

@@ -89,6 +89,10 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
   timer.finish("stairs", std::to_string(report->stair_flights) + " stair flights merged");
 
   timer.start();
+  const int layers = recoverLevelLayers(analysed, config.layers, config.classify, &planes);
+  timer.finish("layers", std::to_string(layers) + " level layers found among the clutter");
+
+  timer.start();
   const MergeCounts merged = mergePlanes(analysed, config.merge, config.classify, &planes);
   timer.finish("merge", std::to_string(merged.merged) + " merged, " + std::to_string(merged.dropped_undersides) +
                             " undersides dropped, " + std::to_string(planes.traversable.size()) + " traversable planes");

@@ -87,6 +87,16 @@ struct MergeConfig {
   double thickness_cover = 0.5;       ///< ... covering this fraction of it, is a slab's underside
 };
 
+/// Level layers: level surfaces that region growing could not grow because their normals are
+/// blurred (a slab's top and underside within one neighbourhood on a sparse scan), found again
+/// among the clutter by height alone.
+struct LayerConfig {
+  double cell_spacings = 4.0;         ///< columns this many median point spacings wide ...
+  double min_cell_m = 0.15;           ///< ... and at least this wide [m]
+  double height_tol_m = 0.05;         ///< points of one column this close in height form a layer; neighbouring columns' layers this close join [m]
+  int min_points = 30;                ///< a layer needs this many points (and classify's area and width) to become a floor
+};
+
 /// Ceilings: walls stand on a floor and end at a ceiling.
 struct CeilingConfig {
   double contact_min_m = 0.03;       ///< obstacle points this far or farther off a level plane ... [m]
@@ -136,6 +146,7 @@ struct CompilerConfig {
   ClassifyConfig classify;
   TerraceConfig terraces;
   StairConfig stairs;
+  LayerConfig layers;
   MergeConfig merge;
   CeilingConfig ceilings;
   BoundaryConfig boundary;

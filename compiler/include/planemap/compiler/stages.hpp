@@ -52,6 +52,15 @@ TerraceCounts mergeTerraceRamps(const AnalysedCloud& cloud, const TerraceConfig&
 int mergeStairs(const AnalysedCloud& cloud, const StairConfig& stairs,
                 ClassifiedPlanes* planes);
 
+/// Finds level surfaces among the clutter by height alone: per column of the configured width,
+/// the clutter points' heights split into layers where they leave a gap of height_tol_m, thin
+/// layers of neighbouring columns within height_tol_m of each other joined; a joined layer of
+/// min_points or more, level, as large and as wide as classify asks, becomes a floor plane. On
+/// a sparse scan a slab's top and underside share each point's neighbourhood, so the floor's
+/// normals are blurred and region growing leaves it as clutter. Returns the planes found.
+int recoverLevelLayers(const AnalysedCloud& cloud, const LayerConfig& config, const ClassifyConfig& classify,
+                       ClassifiedPlanes* planes);
+
 /// Merges coplanar adjacent traversable planes; then drops slab undersides (of two close
 /// parallel planes the lower, when the upper covers it). Returns planes merged and dropped.
 struct MergeCounts {
