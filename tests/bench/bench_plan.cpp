@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <ctime>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -62,30 +63,40 @@ double median(std::vector<double> v) {
 struct Row {
   rt::PlanResult last;
   double search_ms = 0, optimize_ms = 0;
+  double cpu_ms = 0;  ///< the whole plan's CPU time on the calling thread (the load does not move it)
 };
+
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
 
 Row run(const planemap::Map& map, const rt::PlannerConfig& config, const rt::Query& q, int repeats) {
   const rt::Planner planner(map, config);
-  std::vector<double> search, optimize;
+  std::vector<double> search, optimize, cpu;
   Row row;
   for (int i = 0; i < repeats; ++i) {
+    const double c0 = threadCpuMs();
     row.last = planner.plan(q);
+    cpu.push_back(threadCpuMs() - c0);
     search.push_back(row.last.timings.search_ms);
     optimize.push_back(row.last.timings.optimize_ms);
   }
   row.search_ms = median(search);
   row.optimize_ms = median(optimize);
+  row.cpu_ms = median(cpu);
   return row;
 }
 
 void printRow(const std::string& what, const Row& r) {
   const rt::PlanResult& p = r.last;
   if (p.status != rt::PlanStatus::kOk) {
-    std::printf("| %s | %s | %.2f | | | | | | | %s |\n", what.c_str(), rt::toString(p.status), r.search_ms, p.message.c_str());
+    std::printf("| %s | %s | %.2f | | | | | | | | %s |\n", what.c_str(), rt::toString(p.status), r.search_ms, p.message.c_str());
     return;
   }
-  std::printf("| %s | ok | %.2f | %.0f | %d | %d | %.2f | %.2f | %.1e | %.2f %% (%s) |\n", what.c_str(), r.search_ms,
-              r.optimize_ms, p.iterations, p.segments, p.length_m, p.duration_s, p.equality_error_m,
+  std::printf("| %s | ok | %.2f | %.1f | %.1f | %d | %d | %.2f | %.2f | %.1e | %.2f %% (%s) |\n", what.c_str(), r.search_ms,
+              r.optimize_ms, r.cpu_ms, p.iterations, p.segments, p.length_m, p.duration_s, p.equality_error_m,
               100.0 * p.check.worstViolation(), p.check.worstName());
 }
 
@@ -96,12 +107,13 @@ int main(int argc, char** argv) {
   const char* names[] = {"multilayer", "platform", "building", "planes", "spiral_stairs"};
   std::printf("## Planning (`scripts/bench plan`)\n\n");
   std::printf("Every named query of every built-in scene (compiled at its default density with the default\n"
-              "compiler config), planned %d times with the default planner config; times are medians.\n"
+              "compiler config), planned %d times with the default planner config; times are medians\n"
+              "(wall clock; the plan's CPU time on its thread beside it, which the machine's load moves less).\n"
               "The violation is the largest excess over any constraint, sampled at 50 Hz, as a fraction of\n"
               "its limit (0 = every constraint holds).\n\n",
               repeats);
-  std::printf("| scene/query | status | search [ms] | optimise [ms] | Ipopt iterations | segments | length [m] | duration [s] | plane-end error [m] | worst violation |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| scene/query | status | search [ms] | optimise [ms] | plan CPU [ms] | Ipopt iterations | segments | length [m] | duration [s] | plane-end error [m] | worst violation |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   Scene multilayer;
   for (const char* name : names) {
     Scene s;
@@ -119,8 +131,8 @@ int main(int argc, char** argv) {
   const rt::Query q = queryOf(multilayer.scene.queries.front());  // low_to_high
 
   std::printf("\n### Optimiser variants on multilayer/low_to_high (same run)\n\n");
-  std::printf("| variant | status | search [ms] | optimise [ms] | Ipopt iterations | segments | length [m] | duration [s] | plane-end error [m] | worst violation |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| variant | status | search [ms] | optimise [ms] | plan CPU [ms] | Ipopt iterations | segments | length [m] | duration [s] | plane-end error [m] | worst violation |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   struct Variant {
     const char* name;
     void (*apply)(rt::PlannerConfig*);
@@ -148,7 +160,7 @@ int main(int argc, char** argv) {
   std::printf("\n### Multi-layer lowest-to-highest beside the paper's Table II\n\n");
   std::printf("| | path finding [ms] | optimisation [ms] | length [m] | map [MB] |\n|---|---|---|---|---|\n");
   std::printf("| paper (Table II) | 2.07 | 38.83 | 25.68 | 1.7 |\n");
-  std::printf("| planemap, this machine | %.2f | %.0f | %.2f | %.3f |\n", def.search_ms, def.optimize_ms, def.last.length_m,
+  std::printf("| planemap, this machine | %.2f | %.1f | %.2f | %.3f |\n", def.search_ms, def.optimize_ms, def.last.length_m,
               multilayer.map_mb);
   std::printf("| target | <= 1 | <= 20 | | <= 0.5 |\n");
   return 0;
