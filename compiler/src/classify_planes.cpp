@@ -58,6 +58,9 @@ double planeWidth(const AnalysedCloud& cloud, const PlaneCandidate& p) {
 std::vector<bool> slabUndersides(const AnalysedCloud& cloud, const std::vector<PlaneCandidate>& tp,
                                  const MergeConfig& config, double min_area_m2) {
   std::vector<bool> big(tp.size(), true), drop(tp.size(), false);
+  // Cover is counted on cells no finer than the points (on a sparse scan a 0.2 m cell of the
+  // underside rarely holds a point of the top, however fully the top covers it).
+  const double cell = std::max(0.2, 2.5 * detail::medianSpacing(cloud));
   if (min_area_m2 > 0.0) {
     for (std::size_t k = 0; k < tp.size(); ++k) big[k] = detail::projectedArea(cloud, tp[k], kAreaCellM) >= min_area_m2;
   }
@@ -68,7 +71,7 @@ std::vector<bool> slabUndersides(const AnalysedCloud& cloud, const std::vector<P
     std::unordered_set<std::int64_t> own, covered;
     for (int i : p.indices) {
       const Vec3 q = inv * cloud.points[static_cast<std::size_t>(i)].cast<double>();
-      own.insert(cellKey(cellIndex(q.x(), 0.2), cellIndex(q.y(), 0.2), 0));
+      own.insert(cellKey(cellIndex(q.x(), cell), cellIndex(q.y(), cell), 0));
     }
     for (std::size_t j = 0; j < tp.size(); ++j) {
       if (j == k || !big[j]) continue;
@@ -79,7 +82,7 @@ std::vector<bool> slabUndersides(const AnalysedCloud& cloud, const std::vector<P
       for (int i : o.indices) {
         const Vec3 q = inv * cloud.points[static_cast<std::size_t>(i)].cast<double>();
         if (q.z() < 0.03 || q.z() > config.max_slab_thickness_m) continue;
-        const std::int64_t c = cellKey(cellIndex(q.x(), 0.2), cellIndex(q.y(), 0.2), 0);
+        const std::int64_t c = cellKey(cellIndex(q.x(), cell), cellIndex(q.y(), cell), 0);
         if (own.count(c)) covered.insert(c);
       }
     }
