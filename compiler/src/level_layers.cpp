@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "plane_fit.hpp"
 #include "planemap/compiler/stages.hpp"
@@ -97,8 +98,9 @@ int recoverLevelLayers(const AnalysedCloud& cloud, const LayerConfig& config, co
     for (int r : members) n += runs[static_cast<std::size_t>(r)].points.size();
     if (n < static_cast<std::size_t>(config.min_points)) continue;
     // Two layers of one column can join through different neighbours; each column counts once.
-    const double area = static_cast<double>(members.size()) * cell * cell;
-    if (area < classify.min_plane_area_m2) continue;
+    std::unordered_set<std::int64_t> cells;
+    for (int r : members) cells.insert(runs[static_cast<std::size_t>(r)].cell);
+    if (static_cast<double>(cells.size()) * cell * cell < classify.min_plane_area_m2) continue;
     PlaneCandidate p;
     for (int r : members) {
       const auto& pts = runs[static_cast<std::size_t>(r)].points;
