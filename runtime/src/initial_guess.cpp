@@ -22,14 +22,38 @@ struct Measured {
   std::vector<double> measure;
 };
 
-Measured measure(std::vector<PathSample> samples, double segment_length, double max_turn) {
+/// Travel counts in `narrow_length` instead where the path keeps less than `narrow_clearance`
+/// within `reach` of arc length (a door or a landing barely wider than the safety distance
+/// allows): shorter segments there, whose clearance rows lie closer together, with knots where
+/// such a stretch begins and ends.
+Measured measure(std::vector<PathSample> samples, double segment_length, double max_turn, const PlaneGrid& grid,
+                 double narrow_clearance, double reach, double narrow_length) {
   Measured m;
   m.samples = std::move(samples);
-  m.measure.assign(m.samples.size(), 0.0);
-  for (std::size_t i = 1; i < m.samples.size(); ++i)
-    m.measure[i] = m.measure[i - 1] + (m.samples[i].s - m.samples[i - 1].s) / segment_length +
+  const std::size_t n = m.samples.size();
+  m.measure.assign(n, 0.0);
+  std::vector<double> e(n);
+  for (std::size_t i = 0; i < n; ++i) e[i] = esdfBilinear(grid, m.samples[i].xy);
+  std::vector<bool> narrow(n, false);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n && !narrow[i]; ++j)
+      narrow[i] = std::abs(m.samples[j].s - m.samples[i].s) <= reach && e[j] < narrow_clearance;
+  for (std::size_t i = 1; i < n; ++i) {
+    if (narrow[i] != narrow[i - 1]) m.samples[i].piece_start = true;
+    const double len = narrow[i - 1] || narrow[i] ? std::min(segment_length, narrow_length) : segment_length;
+    m.measure[i] = m.measure[i - 1] + (m.samples[i].s - m.samples[i - 1].s) / len +
                    std::abs(m.samples[i].heading - m.samples[i - 1].heading) / max_turn;
+  }
   return m;
+}
+
+/// The least ESDF along the path between arc lengths s0 and s1 (the samples between and the
+/// points at both ends).
+double leastBetween(const std::vector<PathSample>& path, const PlaneGrid& grid, double s0, double s1) {
+  double least = std::min(esdfBilinear(grid, sampleAt(path, s0).xy), esdfBilinear(grid, sampleAt(path, s1).xy));
+  for (const PathSample& p : path)
+    if (p.s >= s0 && p.s <= s1) least = std::min(least, esdfBilinear(grid, p.xy));
+  return least;
 }
 
 /// Where the knots go, in measure: at the path's pieces (a straight run, an arc, a turn in
@@ -202,10 +226,30 @@ InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const Pla
     const double V = rl.v_max_mps * std::sqrt(ratio);
     if (p > 0) g.knots.back().v = std::min(g.knots.back().v, oc.nominal_speed_fraction * V);  // the switch obeys both planes
     const double seg_len = std::min(oc.segment_length_m, 0.8 * oc.max_segment_duration_s * V);
-    const Measured m = measure(std::move(path), seg_len, oc.max_turn_per_segment_rad);
+    const double target = rl.safety_distance_m + oc.clearance_margin_m;
+    const Measured m = measure(std::move(path), seg_len, oc.max_turn_per_segment_rad, pl.grid, target,
+                               oc.narrow_floor_reach_m, oc.narrow_segment_length_m);
     const std::vector<double> at = knotMeasures(m, oc.min_segments_per_plane, 0.5);
     const int n = static_cast<int>(at.size()) - 1;
     g.segments_per_part.push_back(n);
+    // Each segment's clearance rows ask for d_s + clearance_margin_m, or, where the path has
+    // less room within half of narrow_floor_reach_m of the segment, for what it has (less a fraction of
+    // the check's tolerance, so that Ipopt has an interior there): a door whose best cells keep
+    // exactly d_s leaves no point d_s + margin from both jambs.
+    for (int j = 1; j <= n; ++j) {
+      const double s0 = atMeasure(m, at[u(j - 1)]).p.s, s1 = atMeasure(m, at[u(j)]).p.s;
+      const double reach = 0.5 * oc.narrow_floor_reach_m;  // within the short segments' stretch
+      const double least = leastBetween(m.samples, pl.grid, s0 - reach, s1 + reach);
+      // Never below d_s away from the start and the goal (a path that passes closer, a flight's
+      // axis near its side, is the guess's fault, not the map's), or below where they are.
+      double lowest = rl.safety_distance_m;
+      if (p == 0 && j == 1) lowest = std::min(lowest, esdfBilinear(pl.grid, m.samples.front().xy));
+      if (p + 1 == parts && j == n) lowest = std::min(lowest, esdfBilinear(pl.grid, m.samples.back().xy));
+      const bool narrow = least < target;
+      g.clearance_floor_m.push_back(
+          narrow ? std::max(least, lowest) - oc.narrow_floor_relief * oc.check_tolerance * rl.safety_distance_m : target);
+      g.max_length_m.push_back(narrow ? std::max(oc.narrow_segment_length_m, 1.05 * (s1 - s0)) : oc.max_segment_length_m);
+    }
     for (int j = p == 0 ? 0 : 1; j <= n; ++j) {
       const At a = atMeasure(m, at[u(j)]);
       GuessKnot k;

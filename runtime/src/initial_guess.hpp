@@ -38,6 +38,10 @@ struct InitialGuess {
   std::vector<double> eta;        ///< the crossing points (moved where a flight is entered off its axis)
   std::vector<GuessKnot> knots;   ///< one per knot
   std::vector<double> durations;  ///< one per segment [s]
+  /// Per segment: the least ESDF its clearance rows ask for, less than d_s + clearance_margin_m
+  /// only where the drivable path itself has less room near it (MsProblemSpec::clearance_floor_m).
+  std::vector<double> clearance_floor_m;
+  std::vector<double> max_length_m;  ///< per segment: narrow_segment_length_m where the floor is lowered (MsProblemSpec::max_length_m)
   double goal_theta = 0.0;        ///< the goal yaw as θ, unwrapped next to the arriving heading
 };
 

@@ -26,6 +26,10 @@ MsProblem::MsProblem(const Map& map, MsProblemSpec spec, const RobotLimits& limi
     if (n < 1) throw std::invalid_argument("MsProblem: every part needs a segment");
     M += n;
   }
+  if (!spec_.clearance_floor_m.empty() && spec_.clearance_floor_m.size() != static_cast<std::size_t>(M))
+    throw std::invalid_argument("MsProblem: clearance_floor_m needs one entry per segment");
+  if (!spec_.max_length_m.empty() && spec_.max_length_m.size() != static_cast<std::size_t>(M))
+    throw std::invalid_argument("MsProblem: max_length_m needs one entry per segment");
   num_knots_ = M + 1;
   int next = 6 * num_knots_ + M;
   // Which knots have free positions: not the start, not the goal, not a plane switch.
@@ -191,8 +195,20 @@ void MsProblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
   for (std::size_t r = 0; r < rows_.size(); ++r) {
     switch (rows_[r].kind) {
       case RowKind::kShooting: gl[r] = 0.0, gu[r] = 0.0; break;
-      case RowKind::kArcLength: gl[r] = -config_.max_segment_length_m, gu[r] = config_.max_segment_length_m; break;
-      case RowKind::kEsdf: gl[r] = 1.0 + config_.clearance_margin_m / limits_.safety_distance_m, gu[r] = kInf; break;
+      case RowKind::kArcLength: {
+        double m = config_.max_segment_length_m;
+        const std::size_t seg = static_cast<std::size_t>(rows_[r].segment);
+        if (seg < spec_.max_length_m.size()) m = std::min(m, spec_.max_length_m[seg]);
+        gl[r] = -m, gu[r] = m;
+        break;
+      }
+      case RowKind::kEsdf: {
+        gl[r] = 1.0 + config_.clearance_margin_m / limits_.safety_distance_m, gu[r] = kInf;
+        const std::size_t seg = static_cast<std::size_t>(rows_[r].segment);
+        if (seg < spec_.clearance_floor_m.size())
+          gl[r] = std::min(gl[r], spec_.clearance_floor_m[seg] / limits_.safety_distance_m);
+        break;
+      }
       case RowKind::kCoupling: gl[r] = -kInf, gu[r] = in; break;
       case RowKind::kAccel: gl[r] = -in, gu[r] = in; break;
       case RowKind::kStair: gl[r] = -kInf, gu[r] = in; break;

@@ -135,6 +135,8 @@ PlanResult Planner::plan(const Query& q) const {
   const InitialGuess guess = makeInitialGuess(map_, guess_input, config_);
   spec.segments_per_part = guess.segments_per_part;
   spec.goal_theta = guess.goal_theta;
+  spec.clearance_floor_m = guess.clearance_floor_m;
+  spec.max_length_m = guess.max_length_m;
   Start from;
   from.guess = &guess;
   optimise(q, spec, from, &result);
@@ -259,13 +261,24 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
   // rows at every node.
   // If that solve does not finish (no convergence, or the deadline), the first solution stands.
   std::string repair_note;
-  if (outcome.solved && oc.dynamics_node_stride > 1 && result.check.worstViolation() > oc.repair_tolerance) {
+  // Where the clearance is crossed (between the even nodes that carry its rows: a door whose
+  // best cells keep barely d_s, the field kinked at every cell edge), the Simpson intervals are
+  // doubled instead, the dynamics rows kept at every second node (as dense as every node
+  // before): the variables do not depend on the intervals, so the solution carries over.
+  const bool clearance_crossed = 1.0 - result.check.min_esdf_ratio > oc.repair_tolerance &&
+                                 2 * oc.simpson_intervals <= kMaxSimpsonIntervals;
+  if (outcome.solved && (oc.dynamics_node_stride > 1 || clearance_crossed) &&
+      result.check.worstViolation() > oc.repair_tolerance) {
     OptimizerConfig every_node = oc;
     every_node.dynamics_node_stride = 1;
+    if (clearance_crossed) {
+      every_node.simpson_intervals = 2 * oc.simpson_intervals;
+      every_node.dynamics_node_stride = 2;
+    }
     const PlanResult first_result = result;
     const IpoptOutcome first_outcome = outcome;
     solve(every_node, &first_outcome.x);
-    repair_note = " (solved again with rows at every node)";
+    repair_note = clearance_crossed ? " (solved again with twice the nodes)" : " (solved again with rows at every node)";
     if (!outcome.solved || outcome.timed_out) {
       const int iterations = outcome.iterations;
       const KktSolverStats kkt = outcome.kkt;

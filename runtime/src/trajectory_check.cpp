@@ -38,6 +38,19 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const Map& map, co
   if (trajectory.empty() || rate_hz <= 0.0) return out;
   const int n = std::max(1, static_cast<int>(std::ceil(trajectory.duration() * rate_hz)));
   double worst = -1e300;
+  // A start or goal the planner accepted inside d_s (endpoint_clearance_fraction: a robot that
+  // drifted into the zone replans out of it): within d_s of it, the trajectory must keep the
+  // clearance it has there, not d_s, which it cannot.
+  struct Endpoint {
+    Vec3 position;
+    double ratio;
+  };
+  Endpoint ends[2];
+  for (int e = 0; e < 2; ++e) {
+    const State s = trajectory.sample(e == 0 ? 0.0 : trajectory.duration());
+    const Plane& p = map.planes[static_cast<std::size_t>(s.plane)];
+    ends[e] = {s.position, esdfBilinear(p.grid, (p.world_from_plane.inverse() * s.position).head<2>()) / limits.safety_distance_m};
+  }
   for (int i = 0; i <= n; ++i) {
     const State s = trajectory.sample(trajectory.duration() * i / n);
     const Plane& p = map.planes[static_cast<std::size_t>(s.plane)];
@@ -50,7 +63,11 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const Map& map, co
       out.max_stair_ratio = std::max(out.max_stair_ratio, off / limits.stair_heading_max_rad);
     }
     const Vec2 xy = (p.world_from_plane.inverse() * s.position).head<2>();
-    const double e = esdfBilinear(p.grid, xy) / limits.safety_distance_m;
+    double required = 1.0;
+    for (const Endpoint& end : ends)
+      if (end.ratio < 1.0 && (s.position - end.position).norm() < limits.safety_distance_m)
+        required = std::min(required, std::max(end.ratio, 1e-3));
+    const double e = esdfBilinear(p.grid, xy) / limits.safety_distance_m / required;
     if (e < out.min_esdf_ratio) out.min_esdf_ratio = e, out.min_esdf_time_s = s.t;
     double here = std::max({std::abs(s.v) / V, std::abs(s.omega) / limits.omega_max_radps + std::abs(s.v) / V,
                             std::abs(s.accel) / limits.accel_max_mps2}) - 1.0;

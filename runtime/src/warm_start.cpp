@@ -69,6 +69,14 @@ bool shiftSpec(const WarmStart& w, const ShiftedStart& start, double min_t, MsPr
   spec->start_omega = start.omega;
   spec->start_v = start.v;
   spec->goal_theta = os.goal_theta;
+  if (!os.clearance_floor_m.empty()) {  // the segments kept, the first one cut (merged with the next)
+    spec->clearance_floor_m.assign(os.clearance_floor_m.begin() + k + shift->merged, os.clearance_floor_m.end());
+    spec->clearance_floor_m.front() = std::min(os.clearance_floor_m[u(k)], os.clearance_floor_m[u(k + shift->merged)]);
+  }
+  if (!os.max_length_m.empty()) {
+    spec->max_length_m.assign(os.max_length_m.begin() + k + shift->merged, os.max_length_m.end());
+    spec->max_length_m.front() = os.max_length_m[u(k)] + (shift->merged ? os.max_length_m[u(k + 1)] : 0.0);
+  }
   return spec->segments_per_part.front() >= 1;
 }
 

@@ -65,6 +65,9 @@ const std::vector<Binding>& bindings() {
     PM_REAL("optimizer.max_turn_per_segment_rad", optimizer.max_turn_per_segment_rad, 0.05, 6.3, "the initial layout gives a segment at most this much turning (and at most segment_length_m of travel): knots are spread evenly in travel plus turning [rad]");
     PM_REAL("optimizer.guess_extra_clearance_m", optimizer.guess_extra_clearance_m, 0.0, 2.0, "the initial path (the searched grid path pulled tight, corners rounded) keeps d_s + clearance_margin_m + this from obstacles where the searched path has that much room [m]");
     PM_REAL("optimizer.guess_max_radius_m", optimizer.guess_max_radius_m, 0.05, 20.0, "the initial path's corners are arcs of at most this radius [m]");
+    PM_REAL("optimizer.narrow_segment_length_m", optimizer.narrow_segment_length_m, 0.05, 10.0, "where the initial path keeps less than d_s + 2 clearance_margin_m (a door barely wide enough), its segments are at most this long [m]");
+    PM_REAL("optimizer.narrow_floor_reach_m", optimizer.narrow_floor_reach_m, 0.0, 5.0, "where the initial path keeps less than d_s + clearance_margin_m within this of a segment, its clearance rows ask only for what the path has [m]");
+    PM_REAL("optimizer.narrow_floor_relief", optimizer.narrow_floor_relief, 0.0, 0.99, "... less this times check_tolerance times d_s (Ipopt's interior there)");
     PM_INT("optimizer.max_iterations", optimizer.max_iterations, 1, 100000, "Ipopt iteration limit");
     PM_REAL("optimizer.stall_objective_change", optimizer.stall_objective_change, 0.0, 1.0, "stop once the objective changes by less than this fraction ...");
     PM_INT("optimizer.stall_iterations", optimizer.stall_iterations, 1, 1000, "... for this many feasible iterates in a row");

@@ -39,6 +39,13 @@ struct MsProblemSpec {
   double start_omega = 0.0;      ///< [rad/s]
   double start_v = 0.0;          ///< [m/s]
   double goal_theta = 0.0;       ///< [rad]
+  /// Per segment (or empty): where the searched path itself keeps less than d_s +
+  /// clearance_margin_m (a door or a landing no wider than the safety distance allows), the
+  /// least ESDF that segment's clearance rows ask for [m]; min'd with d_s + clearance_margin_m.
+  std::vector<double> clearance_floor_m;
+  /// Per segment (or empty): its longest arc length, min'd with max_segment_length_m; short
+  /// where the floor is lowered, so that the knots stay where the rows are dense [m].
+  std::vector<double> max_length_m;
 };
 
 class MsProblem {

@@ -50,6 +50,15 @@ struct OptimizerConfig {
   double guess_extra_clearance_m = 0.1;   ///< the initial path keeps d_s + clearance_margin_m + this where the
                                            ///< searched path has that much room [m]
   double guess_max_radius_m = 1.0;        ///< the initial path's corners are arcs of at most this radius [m]
+  /// Where the initial path keeps less than d_s + 2 clearance_margin_m (a door or landing barely
+  /// wider than the safety distance allows), its segments are at most this long [m] ...
+  double narrow_segment_length_m = 0.5;
+  /// ... and where it keeps less than d_s + clearance_margin_m within this of a segment, that
+  /// segment's clearance rows ask only for what the path has, less narrow_floor_relief ×
+  /// check_tolerance × d_s (Ipopt's interior there; the 50 Hz check still wants d_s within
+  /// check_tolerance) [m]
+  double narrow_floor_reach_m = 0.3;
+  double narrow_floor_relief = 0.5;
   int max_iterations = 500;
   double stall_objective_change = 1e-3;  ///< stop once the objective changes by less than this fraction ...
   int stall_iterations = 3;              ///< ... for this many feasible iterates in a row

@@ -15,7 +15,7 @@ struct TrajectoryCheck {
   double max_coupling_ratio = 0.0;  ///< |ω|/ω_M + |v|/V (≤ 1 is the differential-drive diamond)
   double max_accel_ratio = 0.0;     ///< |s̈| / a_max
   double max_stair_ratio = 0.0;     ///< on stairs: |heading off the ascent line| / θ_s
-  double min_esdf_ratio = 1e9;      ///< min E / d_s
+  double min_esdf_ratio = 1e9;      ///< min E / d_s (within d_s of a start or goal that lies inside d_s: E / its E there)
   double min_esdf_time_s = 0.0;     ///< where it is
   double worst_time_s = 0.0;        ///< when the largest violation (or the closest approach to a limit) happens [s]
   Vec3 worst_position = Vec3::Zero();  ///< where [m, world]
