@@ -20,24 +20,40 @@ double unwrapNear(double angle, double reference) { return reference + std::rema
 struct Measured {
   std::vector<PathSample> samples;
   std::vector<double> measure;
+  std::vector<double> room;  ///< per sample: the clearance to be had across the path there (roomAcross)
 };
 
-/// Travel counts in `narrow_length` instead where the path keeps less than `narrow_clearance`
-/// within `reach` of arc length (a door or a landing barely wider than the safety distance
-/// allows): shorter segments there, whose clearance rows lie closer together, with knots where
-/// such a stretch begins and ends.
+/// The clearance to be had across the path at p (heading h): the largest ESDF on the segment
+/// `reach` to either side of it, normal to the path. A grid path hugging a corner at d_s has
+/// room beside it; at a door whose best cells keep d_s there is none.
+double roomAcross(const PlaneGrid& grid, const Vec2& p, double h, double reach) {
+  const Vec2 n(-std::sin(h), std::cos(h));
+  const int steps = std::max(1, static_cast<int>(std::ceil(reach / (0.1 * grid.resolution_m))));
+  double best = esdfBilinear(grid, p);
+  for (int i = 1; i <= steps; ++i)
+    for (double side : {-1.0, 1.0}) best = std::max(best, esdfBilinear(grid, p + side * (reach * i / steps) * n));
+  return best;
+}
+
+/// Travel counts in `narrow_length` instead where the path has less than `narrow_clearance`
+/// of room (roomAcross, `across` to either side) within `reach` of arc length (a door or a landing
+/// barely wider than the safety distance allows): shorter segments there, whose clearance rows
+/// lie closer together, with knots where such a stretch begins and ends.
 Measured measure(std::vector<PathSample> samples, double segment_length, double max_turn, const PlaneGrid& grid,
-                 double narrow_clearance, double reach, double narrow_length) {
+                 double narrow_clearance, double reach, double across, double narrow_length) {
   Measured m;
   m.samples = std::move(samples);
   const std::size_t n = m.samples.size();
   m.measure.assign(n, 0.0);
-  std::vector<double> e(n);
-  for (std::size_t i = 0; i < n; ++i) e[i] = esdfBilinear(grid, m.samples[i].xy);
+  m.room.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = esdfBilinear(grid, m.samples[i].xy);
+    m.room[i] = e >= narrow_clearance ? e : roomAcross(grid, m.samples[i].xy, m.samples[i].heading, across);
+  }
   std::vector<bool> narrow(n, false);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n && !narrow[i]; ++j)
-      narrow[i] = std::abs(m.samples[j].s - m.samples[i].s) <= reach && e[j] < narrow_clearance;
+      narrow[i] = std::abs(m.samples[j].s - m.samples[i].s) <= reach && m.room[j] < narrow_clearance;
   for (std::size_t i = 1; i < n; ++i) {
     if (narrow[i] != narrow[i - 1]) m.samples[i].piece_start = true;
     const double len = narrow[i - 1] || narrow[i] ? std::min(segment_length, narrow_length) : segment_length;
@@ -47,12 +63,17 @@ Measured measure(std::vector<PathSample> samples, double segment_length, double 
   return m;
 }
 
-/// The least ESDF along the path between arc lengths s0 and s1 (the samples between and the
-/// points at both ends).
-double leastBetween(const std::vector<PathSample>& path, const PlaneGrid& grid, double s0, double s1) {
-  double least = std::min(esdfBilinear(grid, sampleAt(path, s0).xy), esdfBilinear(grid, sampleAt(path, s1).xy));
-  for (const PathSample& p : path)
-    if (p.s >= s0 && p.s <= s1) least = std::min(least, esdfBilinear(grid, p.xy));
+/// The least room (Measured::room) along the path between arc lengths s0 and s1 (the samples
+/// between and the nearest outside at both ends).
+double leastRoomBetween(const Measured& m, double s0, double s1) {
+  double least = 1e300;
+  const std::size_t n = m.samples.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool inside = m.samples[i].s >= s0 && m.samples[i].s <= s1;
+    const bool before = i + 1 < n && m.samples[i].s < s0 && m.samples[i + 1].s >= s0;
+    const bool after = i > 0 && m.samples[i].s > s1 && m.samples[i - 1].s <= s1;
+    if (inside || before || after) least = std::min(least, m.room[i]);
+  }
   return least;
 }
 
@@ -198,6 +219,18 @@ InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const Pla
     const double shift = unwrapNear(path.front().heading + yaw_offset, theta) - (path.front().heading + yaw_offset);
     for (PathSample& ps : path) ps.heading += shift + yaw_offset;
     if (path.size() == 1) path.front().heading = theta;
+    // A part whose path leaves its crossing point heading far from where the part before
+    // arrived (a corner at the switch, which no arc rounds): the robot stops on the line and
+    // turns in place there, as at the start; driving through it instead put the guess's
+    // integrated first segment a metre off its knots, into a wall (random building 8).
+    const bool turn_at_switch = p > 0 && std::abs(path.front().heading - theta) > oc.guess_switch_turn_rad;
+    if (turn_at_switch) {
+      PathSample first = path.front();
+      first.heading = theta;
+      first.piece_start = true;
+      path.front().piece_start = true;
+      path.insert(path.begin(), first);
+    }
     if (p == 0 && turn_at_start) {  // turn in place from the start heading onto the path
       PathSample first = path.front();
       first.heading = in.start_theta;
@@ -224,11 +257,11 @@ InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const Pla
     const double ratio = std::min(slopeRatio(rl.rising_speed_ratio_at_30deg, rl.min_speed_ratio, pl.inclination_rad),
                                   slopeRatio(rl.declining_speed_ratio_at_30deg, rl.min_speed_ratio, pl.inclination_rad));
     const double V = rl.v_max_mps * std::sqrt(ratio);
-    if (p > 0) g.knots.back().v = std::min(g.knots.back().v, oc.nominal_speed_fraction * V);  // the switch obeys both planes
+    if (p > 0) g.knots.back().v = turn_at_switch ? 0.0 : std::min(g.knots.back().v, oc.nominal_speed_fraction * V);  // the switch obeys both planes
     const double seg_len = std::min(oc.segment_length_m, 0.8 * oc.max_segment_duration_s * V);
     const double target = rl.safety_distance_m + oc.clearance_margin_m;
     const Measured m = measure(std::move(path), seg_len, oc.max_turn_per_segment_rad, pl.grid, target,
-                               oc.narrow_floor_reach_m, oc.narrow_segment_length_m);
+                               oc.narrow_floor_reach_m, oc.narrow_room_reach_m, oc.narrow_segment_length_m);
     const std::vector<double> at = knotMeasures(m, oc.min_segments_per_plane, 0.5);
     const int n = static_cast<int>(at.size()) - 1;
     g.segments_per_part.push_back(n);
@@ -239,7 +272,7 @@ InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const Pla
     for (int j = 1; j <= n; ++j) {
       const double s0 = atMeasure(m, at[u(j - 1)]).p.s, s1 = atMeasure(m, at[u(j)]).p.s;
       const double reach = 0.5 * oc.narrow_floor_reach_m;  // within the short segments' stretch
-      const double least = leastBetween(m.samples, pl.grid, s0 - reach, s1 + reach);
+      const double least = leastRoomBetween(m, s0 - reach, s1 + reach);
       // Never below d_s away from the start and the goal (a path that passes closer, a flight's
       // axis near its side, is the guess's fault, not the map's), or below where they are.
       double lowest = rl.safety_distance_m;

@@ -43,7 +43,9 @@ Status validatePlannerConfig(const PlannerConfig& c) {
   if (!(o.max_turn_per_segment_rad > 0)) return bad("optimizer.max_turn_per_segment_rad must be > 0");
   if (!(o.guess_extra_clearance_m >= 0)) return bad("optimizer.guess_extra_clearance_m must be >= 0");
   if (!(o.guess_max_radius_m > 0)) return bad("optimizer.guess_max_radius_m must be > 0");
+  if (!(o.guess_switch_turn_rad > 0)) return bad("optimizer.guess_switch_turn_rad must be > 0");
   if (!(o.narrow_segment_length_m > 0)) return bad("optimizer.narrow_segment_length_m must be > 0");
+  if (!(o.narrow_room_reach_m >= 0)) return bad("optimizer.narrow_room_reach_m must be >= 0");
   if (!(o.narrow_floor_reach_m >= 0)) return bad("optimizer.narrow_floor_reach_m must be >= 0");
   if (!(o.narrow_floor_relief >= 0 && o.narrow_floor_relief < 1)) return bad("optimizer.narrow_floor_relief must be in [0, 1)");
   if (o.max_iterations < 1) return bad("optimizer.max_iterations must be >= 1");

@@ -121,7 +121,10 @@ IpoptStart shiftedPoint(const WarmStart& w, const Shift& sh, const ShiftedStart&
   out.lambda.assign(u(fresh.numConstraints()), 0.0);
   for (int r = 0; r < fresh.numConstraints(); ++r) {
     const MsProblem::RowId id = fresh.rowId(r);
-    const auto it = rows.find(rowKey(id.kind, oldSegment(id.segment), id.node, id.variant));
+    // The old problem may have twice the Simpson nodes (a clearance repair): the same time.
+    const int node = id.node * old.simpsonIntervals() / fresh.simpsonIntervals();
+    if (node * fresh.simpsonIntervals() != id.node * old.simpsonIntervals()) continue;
+    const auto it = rows.find(rowKey(id.kind, oldSegment(id.segment), node, id.variant));
     if (it != rows.end()) out.lambda[u(r)] = w.lambda[u(it->second)];
   }
   return out;

@@ -84,6 +84,7 @@ class MsProblem {
   /// line (all of a crease; a stretch of a seam), within [0, 1].
   void etaRange(int sw, double* lo, double* hi) const;
   int numKnots() const { return num_knots_; }
+  int simpsonIntervals() const { return config_.simpson_intervals; }
   /// Where variable i sits along the trajectory (knot k's position or crossing point 4k, its
   /// Hermite data 4k + 1, segment k's duration 4k + 2): the KKT solver's elimination order,
   /// so that its matrix is banded in time.

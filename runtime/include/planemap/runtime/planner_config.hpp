@@ -50,15 +50,24 @@ struct OptimizerConfig {
   double guess_extra_clearance_m = 0.1;   ///< the initial path keeps d_s + clearance_margin_m + this where the
                                            ///< searched path has that much room [m]
   double guess_max_radius_m = 1.0;        ///< the initial path's corners are arcs of at most this radius [m]
-  /// Where the initial path keeps less than d_s + 2 clearance_margin_m (a door or landing barely
-  /// wider than the safety distance allows), its segments are at most this long [m] ...
+  /// Narrow passages: where the initial path has less room than d_s + clearance_margin_m within
+  /// narrow_floor_reach_m (a door or landing whose best cells keep barely d_s: no point there
+  /// keeps d_s + margin from both sides), its segments are at most narrow_segment_length_m long,
+  /// with knots where such a stretch begins and ends [m] ...
   double narrow_segment_length_m = 0.5;
-  /// ... and where it keeps less than d_s + clearance_margin_m within this of a segment, that
-  /// segment's clearance rows ask only for what the path has, less narrow_floor_relief ×
-  /// check_tolerance × d_s (Ipopt's interior there; the 50 Hz check still wants d_s within
-  /// check_tolerance) [m]
   double narrow_floor_reach_m = 0.3;
-  double narrow_floor_relief = 0.5;
+  /// The room a point of the initial path has: the largest ESDF within this to either side of
+  /// it, normal to the path (a grid path hugging a corner at d_s has room beside it) [m]
+  double narrow_room_reach_m = 0.2;
+  /// ... and a segment whose path has less room than d_s + clearance_margin_m within half the
+  /// reach asks its clearance rows only for that room (at least d_s, except next to a
+  /// start or goal inside d_s), less this × check_tolerance × d_s (Ipopt's interior; the 50 Hz
+  /// check still wants d_s within check_tolerance). Its arc length is bounded by
+  /// narrow_segment_length_m (or its guess's), so that its knots stay where the rows are dense.
+  double narrow_floor_relief = 0.25;
+  /// Where a part's initial path leaves its crossing point more than this off the heading the
+  /// part before arrives with, the initial guess stops there and turns in place [rad]
+  double guess_switch_turn_rad = 0.5;
   int max_iterations = 500;
   double stall_objective_change = 1e-3;  ///< stop once the objective changes by less than this fraction ...
   int stall_iterations = 3;              ///< ... for this many feasible iterates in a row
