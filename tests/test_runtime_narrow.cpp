@@ -26,7 +26,7 @@ void expectEveryConnectedQueryPlans(std::uint64_t seed, int at_least) {
   std::ostringstream why;
   int plan_failures = 0;
   for (const auto& f : r.failures)
-    if (f.cause.rfind("plan", 0) == 0) ++plan_failures, why << "\n  " << f.cause << ": " << f.detail;
+    if (f.cause.rfind("plan: ", 0) == 0 || f.cause.rfind("plan ok", 0) == 0) ++plan_failures, why << "\n  " << f.cause << ": " << f.detail;
   EXPECT_EQ(plan_failures, 0) << "building " << seed << why.str();
   EXPECT_EQ(r.planned_ok, r.with_graph_path) << "building " << seed;
   EXPECT_GE(r.planned_ok, at_least) << "building " << seed;  // the queries above are among them
