@@ -9,6 +9,9 @@ planemap_add_library(common SOURCES
   src/map.cpp
   src/map_layout.cpp
   src/map_io.cpp
+  src/map_read.cpp
+  src/map_hdf5.cpp
+  src/map_validate.cpp
   src/geometry.cpp
   src/grid_search.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/map_layout_text.cpp")

@@ -17,6 +17,8 @@ endfunction()
 
 planemap_add_test(test_map_io SOURCES test_map_io.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
 planemap_add_test(test_map_layout SOURCES test_map_layout.cpp LIBS planemap::common)
+planemap_add_test(test_map_hostile SOURCES test_map_hostile.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
+planemap_add_test(test_map_validate SOURCES test_map_validate.cpp test_support.cpp LIBS planemap::common)
 planemap_add_test(test_geometry SOURCES test_geometry.cpp LIBS planemap::common)
 planemap_add_test(test_grid_search SOURCES test_grid_search.cpp LIBS planemap::common)
 planemap_add_test(test_scenes SOURCES test_scenes.cpp LIBS planemap_scenes)

@@ -163,12 +163,18 @@ TEST_F(MapIoTest, RefusesNonHdf5File) {
 TEST_F(MapIoTest, FormatOneOneFieldsRoundTripAndOlderFilesLoad) {
   Map map = makeTestMap();
   map.meta.up = Vec3(0.03, -0.02, 1.0).normalized();
+  // Inclinations are measured from up (validateMap checks them against the normals).
+  for (Plane& p : map.planes) p.inclination_rad = std::acos(std::abs(p.normal().dot(map.meta.up)));
   map.connections[0].status = JoinStatus::kBlocked;
   ASSERT_TRUE(writeMap(map, path_).ok());
   Map loaded;
   ASSERT_TRUE(readMap(path_, &loaded).ok());
   EXPECT_EQ(loaded.meta.up, map.meta.up);
   EXPECT_EQ(loaded.connections[0].status, JoinStatus::kBlocked);
+  // A 1.0 file has no up: its inclinations are from world z, as the test map's.
+  Map z_up = makeTestMap();
+  z_up.connections[0].status = JoinStatus::kBlocked;
+  ASSERT_TRUE(writeMap(z_up, path_).ok());
   const hid_t f = openForEdit();
   ASSERT_GE(H5Adelete(f, "up"), 0);
   ASSERT_GE(H5Ldelete(f, "/connections/status", H5P_DEFAULT), 0);

@@ -122,8 +122,30 @@ struct Map {
   std::vector<GraphEdge> edges;
 };
 
-/// Semantic checks that do not depend on the file: finite values, consistent sizes,
-/// in-range indices, orthonormal rotations, known states. Names the offending item.
-Status validateMap(const Map& map);
+/// Bounds a map must keep. The loader checks the sizes before it allocates anything and the
+/// values after reading; writeMap() and the compiler check the same. The defaults fit a large
+/// real building with room to spare (2e8 cells are 1 GB of states and distances).
+struct MapLimits {
+  long max_planes = 100000;               ///< plane groups
+  long max_cells_per_plane = 40000000;    ///< rows * cols of one grid
+  long max_total_cells = 200000000;       ///< rows * cols summed over all planes
+  long max_polygon_vertices = 100000;     ///< P of one polygon
+  long max_connections = 1000000;         ///< C
+  long max_vertices = 1000000;            ///< V
+  long max_edges = 10000000;              ///< E
+  long max_string_bytes = 16L << 20;      ///< any string attribute [bytes]
+  double max_abs_coordinate_m = 1e7;      ///< any world or plane coordinate, UTM included [m]
+  double min_resolution_m = 1e-4;         ///< grid cell edge [m]
+  double max_resolution_m = 10.0;         ///< grid cell edge [m]
+  double vertex_off_line_tolerance_m = 1e-3;  ///< a vertex's distance to its connection line [m]
+  double inclination_tolerance_rad = 1e-3;    ///< inclination_rad against the normal's angle to up [rad]
+};
+
+/// Semantic checks that do not depend on the file, the rules of schemas/pmap_v1.md: finite
+/// values within the limits, consistent sizes, in-range indices, rigid frames, known states,
+/// convex counter-clockwise polygons of at least 3 distinct vertices and positive area,
+/// vertices on their connection line, inclinations that agree with the normals, distances
+/// within the grid's diagonal. Names the offending dataset and the rule.
+Status validateMap(const Map& map, const MapLimits& limits = {});
 
 }  // namespace planemap

@@ -17,10 +17,14 @@ struct MapWriteConfig {
 /// Refuses a map that fails validateMap(). Never leaves a partial file behind.
 Status writeMap(const Map& map, const std::string& path, const MapWriteConfig& config = {});
 
-/// Reads and fully validates a map file: format tag, major version, layout (every group,
-/// dataset and attribute with its dtype and shape), checksums, index ranges, finiteness.
-/// On failure `map` is untouched and the message names the file and the dataset.
-Status readMap(const std::string& path, Map* map);
+/// Reads and fully validates a map file, trusting nothing in it: every link a hard link
+/// inside the file (no external or soft links); every attribute's type class, string kind
+/// (fixed length only) and dataspace checked before it is read; the format tag, major version
+/// and units; every declared size against `limits` and every dataset's dtype, shape, layout
+/// (no virtual datasets, no external storage), filters and written storage before anything
+/// is allocated; checksums; then validateMap(). Never throws: on failure `map` is untouched
+/// and the message names the file, the dataset or attribute and the rule.
+Status readMap(const std::string& path, Map* map, const MapLimits& limits = {});
 
 /// Convenience for API edges: throws planemap::Error on failure.
 Map loadMapOrThrow(const std::string& path);
