@@ -92,6 +92,8 @@ if(TARGET planemap_runtime)
     target_include_directories(test_runtime_replan PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
     planemap_add_test(test_runtime_plan SOURCES test_runtime_plan.cpp compiled_scene.cpp plan_checks.cpp
                       LIBS planemap::runtime planemap::compiler planemap_scenes)
+    planemap_add_test(test_runtime_robustness SOURCES test_runtime_robustness.cpp compiled_scene.cpp plan_checks.cpp
+                      LIBS planemap::runtime planemap::compiler planemap_scenes)
     add_test(NAME cli_planemap_plan COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plan_cli.sh"
              $<TARGET_FILE:planemap-plan> $<TARGET_FILE:planemapc> $<TARGET_FILE:planemap-scenes>
              "${PROJECT_SOURCE_DIR}/docs")

@@ -84,7 +84,7 @@ int writeRandom(std::uint64_t seed, const std::string& out_dir, const std::strin
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"Write a synthetic building scene as a point cloud with ground truth.\n"
                "Outputs DIR/NAME.pcd (binary), DIR/NAME.ply (binary) and DIR/NAME.truth.json.\n"
                "'planemap-scenes random --seed N' draws a random building instead, scanned along a sensor path\n"
@@ -190,4 +190,17 @@ int main(int argc, char** argv) {
                 scene.queries.size(), pcd.c_str(), ply.c_str(), json.c_str());
   }
   return 0;
+}
+
+// Any exception left (std::bad_alloc included) becomes one line and a non-zero exit.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return fail("out of memory");
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  } catch (...) {
+    return fail("unknown failure");
+  }
 }

@@ -2,12 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace planemap::runtime {
 
 double esdfBilinear(const PlaneGrid& g, const Vec2& p, Vec2* gradient) {
   const double res = g.resolution_m;
   const double u = (p.x() - g.origin_m.x()) / res - 0.5, v = (p.y() - g.origin_m.y()) / res - 0.5;
+  // NaN or infinity (an optimiser iterate gone astray): no cell to read. NaN tells the solver
+  // the point cannot be evaluated; clamping it would index with floor(NaN).
+  if (!std::isfinite(u) || !std::isfinite(v) || g.rows <= 0 || g.cols <= 0) {
+    if (gradient) gradient->setZero();
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   const double uc = std::clamp(u, 0.0, std::max(0.0, g.cols - 1.0)), vc = std::clamp(v, 0.0, std::max(0.0, g.rows - 1.0));
   const int c0 = std::min(static_cast<int>(std::floor(uc)), std::max(0, g.cols - 2));
   const int r0 = std::min(static_cast<int>(std::floor(vc)), std::max(0, g.rows - 2));
@@ -21,7 +28,7 @@ double esdfBilinear(const PlaneGrid& g, const Vec2& p, Vec2* gradient) {
   if (u != uc) grad.x() = 0.0;
   if (v != vc) grad.y() = 0.0;
   const Vec2 out(u - uc, v - vc);
-  const double outside = out.norm();
+  const double outside = std::hypot(out.x(), out.y());  // no overflow for points 1e300 m off
   if (outside > 0.0) {  // beyond the grid: keep falling with the distance to it
     e -= res * outside;
     grad -= out / outside;

@@ -166,6 +166,7 @@ InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const Pla
   const bool turn_at_start = std::abs(in.start_v) < 0.1;
   double theta = in.start_theta;  // θ of the last knot placed
   double s_total = 0.0;
+  double segments_so_far = 0.0;
   for (std::size_t p = 0; p < parts; ++p) {
     const Plane& pl = map.planes[u(in.planes[p])];
     const double yaw_offset = planeYawOffset(pl.world_from_plane);
@@ -203,6 +204,13 @@ InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const Pla
     if (p > 0) g.knots.back().v = std::min(g.knots.back().v, oc.nominal_speed_fraction * V);  // the switch obeys both planes
     const double seg_len = std::min(oc.segment_length_m, 0.8 * oc.max_segment_duration_s * V);
     const Measured m = measure(std::move(path), seg_len, oc.max_turn_per_segment_rad);
+    // Bound the problem before sizing anything from the measure (whose segment count would
+    // overflow an int on a path of 1e12 m): at least one segment per unit of measure.
+    segments_so_far += std::max(0.0, m.measure.back()) + static_cast<double>(oc.min_segments_per_plane);
+    if (!(segments_so_far <= static_cast<double>(oc.max_segments))) {
+      g.too_many_segments = std::isfinite(segments_so_far) ? segments_so_far : 1e300;
+      return g;
+    }
     const std::vector<double> at = knotMeasures(m, oc.min_segments_per_plane, 0.5);
     const int n = static_cast<int>(at.size()) - 1;
     g.segments_per_part.push_back(n);

@@ -39,6 +39,9 @@ struct InitialGuess {
   std::vector<GuessKnot> knots;   ///< one per knot
   std::vector<double> durations;  ///< one per segment [s]
   double goal_theta = 0.0;        ///< the goal yaw as θ, unwrapped next to the arriving heading
+  /// Set when the route needs more than optimizer.max_segments segments (at least this many
+  /// counted so far): the guess is then incomplete and no problem may be built from it.
+  double too_many_segments = 0.0;
 };
 
 InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const PlannerConfig& config);

@@ -15,6 +15,7 @@ const char* toString(PlanStatus status) {
     case PlanStatus::kCancelled: return "cancelled";
     case PlanStatus::kOptimizationFailed: return "optimization_failed";
     case PlanStatus::kConstraintViolated: return "constraint_violated";
+    case PlanStatus::kProblemTooLarge: return "problem_too_large";
   }
   return "unknown";
 }

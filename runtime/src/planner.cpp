@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "initial_guess.hpp"
@@ -124,6 +125,13 @@ PlanResult Planner::plan(const Query& q) const {
   guess_input.start_omega = spec.start_omega;
   guess_input.goal_yaw = q.goal.yaw_rad;
   const InitialGuess guess = makeInitialGuess(map_, guess_input, config_);
+  if (guess.too_many_segments > 0.0) {
+    char need[32];
+    std::snprintf(need, sizeof(need), "%.3g", guess.too_many_segments);
+    return fail(PlanStatus::kProblemTooLarge, std::string("the route would need at least ") + need +
+                                                 " segments, above optimizer.max_segments = " +
+                                                 std::to_string(config_.optimizer.max_segments));
+  }
   spec.segments_per_part = guess.segments_per_part;
   spec.goal_theta = guess.goal_theta;
   Start from;

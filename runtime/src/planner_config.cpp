@@ -27,6 +27,7 @@ Status validatePlannerConfig(const PlannerConfig& c) {
   if (!(o.max_segment_length_m >= o.segment_length_m)) return bad("optimizer.max_segment_length_m must be >= segment_length_m");
   if (o.dynamics_node_stride < 1) return bad("optimizer.dynamics_node_stride must be >= 1");
   if (o.min_segments_per_plane < 1) return bad("optimizer.min_segments_per_plane must be >= 1");
+  if (o.max_segments < 1 || o.max_segments > 1000000) return bad("optimizer.max_segments must be in 1 .. 1e6");
   if (o.simpson_intervals < 2 || o.simpson_intervals % 2 || o.simpson_intervals > kMaxSimpsonIntervals)
     return bad("optimizer.simpson_intervals must be even, >= 2 and <= " + std::to_string(kMaxSimpsonIntervals));
   if (!(o.jerk_weight_yaw >= 0 && o.jerk_weight_arc >= 0 && o.jerk_weight_yaw + o.jerk_weight_arc > 0))

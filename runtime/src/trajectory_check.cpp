@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "planemap/runtime/esdf_lookup.hpp"
 #include "planemap/runtime/speed_limit.hpp"
@@ -50,7 +51,8 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const Map& map, co
       out.max_stair_ratio = std::max(out.max_stair_ratio, off / limits.stair_heading_max_rad);
     }
     const Vec2 xy = (p.world_from_plane.inverse() * s.position).head<2>();
-    const double e = esdfBilinear(p.grid, xy) / limits.safety_distance_m;
+    double e = esdfBilinear(p.grid, xy) / limits.safety_distance_m;
+    if (!std::isfinite(e)) e = -std::numeric_limits<double>::infinity();  // no position: no clearance, never "ok"
     if (e < out.min_esdf_ratio) out.min_esdf_ratio = e, out.min_esdf_time_s = s.t;
     double here = std::max({std::abs(s.v) / V, std::abs(s.omega) / limits.omega_max_radps + std::abs(s.v) / V,
                             std::abs(s.accel) / limits.accel_max_mps2}) - 1.0;

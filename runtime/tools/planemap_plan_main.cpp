@@ -92,7 +92,12 @@ Status writeTrajectory(const rt::PlanResult& plan, const planemap::Map& map, con
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
     f << out.str();
-    if (!f.good()) return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
+    f.flush();
+    if (!f.good()) {
+      f.close();
+      std::remove(tmp.c_str());
+      return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
+    }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
@@ -103,7 +108,7 @@ Status writeTrajectory(const rt::PlanResult& plan, const planemap::Map& map, con
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"planemap-plan: plan a trajectory on a plane-graph map (.pmap)", "planemap-plan"};
   app.set_version_flag("--version", std::string("planemap-plan ") + PLANEMAP_VERSION_STRING);
   std::string map_path, start_text, goal_text, config_file, output;
@@ -216,4 +221,17 @@ int main(int argc, char** argv) {
     if (!json) std::printf("wrote %s\n", output.c_str());
   }
   return 0;
+}
+
+// Any exception left (std::bad_alloc included) becomes one line and a non-zero exit.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return fail("out of memory");
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  } catch (...) {
+    return fail("unknown failure");
+  }
 }

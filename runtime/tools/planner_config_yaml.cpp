@@ -49,6 +49,7 @@ const std::vector<Binding>& bindings() {
     PM_REAL("optimizer.segment_length_m", optimizer.segment_length_m, 0.1, 20.0, "about this much path per polynomial segment [m]");
     PM_REAL("optimizer.max_segment_length_m", optimizer.max_segment_length_m, 0.1, 50.0, "no segment may grow longer than this [m]");
     PM_INT("optimizer.min_segments_per_plane", optimizer.min_segments_per_plane, 1, 20, "each plane's part has at least this many segments");
+    PM_INT("optimizer.max_segments", optimizer.max_segments, 1, 1000000, "a route needing more segments is refused (problem_too_large) before its problem is built");
     PM_INT("optimizer.simpson_intervals", optimizer.simpson_intervals, 2, 64, "Simpson intervals per segment (even); constraints are imposed at its nodes");
     PM_INT("optimizer.dynamics_node_stride", optimizer.dynamics_node_stride, 1, 64, "speed, coupling, acceleration and stair rows at every this-th Simpson node (clearance rows at every even node)");
     PM_REAL("optimizer.repair_tolerance", optimizer.repair_tolerance, 0.0, 1.0, "a 50 Hz check finding a limit crossed by more than this fraction solves again, from that solution, with rows at every node");

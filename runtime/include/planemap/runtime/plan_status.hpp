@@ -14,6 +14,7 @@ enum class PlanStatus {
   kCancelled,
   kOptimizationFailed,  ///< the optimiser did not converge (the message names the constraint furthest off and where)
   kConstraintViolated,  ///< it converged, but sampled at 50 Hz a limit is crossed by more than 1 % (which, where)
+  kProblemTooLarge,     ///< the route would need more segments than optimizer.max_segments (refused before building the problem)
 };
 
 const char* toString(PlanStatus status);

@@ -34,6 +34,8 @@ struct OptimizerConfig {
                                     ///< beyond it the result is constraint_violated, naming which and where
   double max_segment_length_m = 2.0;  ///< no segment may grow longer than this [m]
   int min_segments_per_plane = 2;   ///< each plane's part has at least this many segments
+  int max_segments = 5000;          ///< a route needing more segments than this is refused (problem_too_large)
+                                    ///< before its problem is built: it bounds the planner's memory and time
   int simpson_intervals = 16;       ///< Simpson intervals per segment (even); constraints are imposed at its nodes
   double jerk_weight_yaw = 0.33;    ///< W_θθ of the objective [s^5/rad^2]
   double jerk_weight_arc = 1.0;     ///< W_ss of the objective [s^5/m^2]
