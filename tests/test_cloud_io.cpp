@@ -5,6 +5,7 @@
 #include <pcl/point_types.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "planemap/compiler/cloud_io.hpp"
@@ -85,6 +86,75 @@ TEST(CloudIo, RefusesBadFilesNamingTheCause) {
   CloudLoadStats est;
   s = loadClouds({dir + "/e.pcd"}, &empty, &est);
   EXPECT_EQ(s.code(), StatusCode::kEmptyInput);
+}
+
+// Header counts are checked against the bytes present, without overflow, before anything is
+// reserved (issue 16: a POINTS of 1e18 aborted in reserve; SIZE x COUNT and WIDTH x HEIGHT
+// overflowed).
+TEST(CloudIo, RefusesHeaderCountsTheDataCannotHold) {
+  const std::string dir = testing::scratchDir("cloud_io_counts");
+  const std::string head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
+  struct Case {
+    const char* what;
+    std::string file;
+    const char* message;
+  };
+  const std::string three_points(36, '\0');
+  const std::vector<Case> cases = {
+      {"binary POINTS 1e18", head + "COUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nPOINTS 1000000000000000000\nDATA binary\n" + three_points,
+       "the header says 1000000000000000000 points"},
+      {"ascii POINTS 1e18", head + "COUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nPOINTS 1000000000000000000\nDATA ascii\n1 2 3\n",
+       "the header says 1000000000000000000 points"},
+      {"POINTS x 12 bytes overflows", head + "COUNT 1 1 1\nPOINTS 3074457345618258603\nDATA binary\n" + three_points,
+       "is truncated"},
+      {"WIDTH x HEIGHT overflows", head + "COUNT 1 1 1\nWIDTH 4294967296\nHEIGHT 4294967296\nDATA binary\n" + three_points,
+       "overflows"},
+      {"POINTS disagrees with WIDTH x HEIGHT", head + "COUNT 1 1 1\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA binary\n" + three_points,
+       "disagrees with WIDTH x HEIGHT = 4"},
+      {"COUNT of z 2^30", head + "COUNT 1 1 1073741824\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA binary\n" + three_points,
+       "x, y and z must have COUNT 1"},
+      {"a field of 4 GiB", "VERSION 0.7\nFIELDS x y z h\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1073741824\nPOINTS 1\n"
+                           "DATA binary\n" + three_points,
+       "larger than 1 MiB"},
+      {"compressed block claims 4 GiB", head + "COUNT 1 1 1\nPOINTS 357913941\nDATA binary_compressed\n" +
+                                            std::string("\x10\0\0\0\xfc\xff\xff\xff", 8) + std::string(16, '\0'),
+       "cannot hold"},
+  };
+  for (const Case& c : cases) {
+    writeText(dir + "/c.pcd", c.file);
+    PointCloud cloud;
+    CloudLoadStats st;
+    const Status s = loadCloudFile(dir + "/c.pcd", &cloud, &st);
+    EXPECT_EQ(s.code(), StatusCode::kBadFormat) << c.what << ": " << s.toString();
+    EXPECT_NE(s.message().find(c.message), std::string::npos) << c.what << ": " << s.message();
+    EXPECT_TRUE(cloud.points.empty()) << c.what;
+  }
+  for (const char* format : {"ascii", "binary_little_endian"}) {
+    writeText(dir + "/v.ply", std::string("ply\nformat ") + format +
+                                  " 1.0\nelement vertex 1000000000000000000\nproperty float x\nproperty float y\n"
+                                  "property float z\nend_header\n1 2 3\n");
+    PointCloud cloud;
+    CloudLoadStats st;
+    const Status s = loadCloudFile(dir + "/v.ply", &cloud, &st);
+    EXPECT_EQ(s.code(), StatusCode::kBadFormat) << format << ": " << s.toString();
+    EXPECT_NE(s.message().find("PLY is truncated: the header says 1000000000000000000 points"), std::string::npos)
+        << s.message();
+  }
+}
+
+TEST(CloudIo, RefusesAnOutputThatIsAnInput) {
+  namespace fs = std::filesystem;
+  const std::string dir = testing::scratchDir("cloud_io_output");
+  writeText(dir + "/a.pcd", "x");
+  EXPECT_EQ(checkOutputNotInput({dir + "/a.pcd"}, dir + "/a.pcd").code(), StatusCode::kInvalidArgument);
+  EXPECT_FALSE(checkOutputNotInput({dir + "/a.pcd"}, dir + "/./sub/../a.pcd").ok());  // weakly canonical
+  fs::create_hard_link(dir + "/a.pcd", dir + "/hard.pmap");
+  EXPECT_FALSE(checkOutputNotInput({dir + "/b.pcd", dir + "/a.pcd"}, dir + "/hard.pmap").ok());  // the same file
+  fs::create_symlink(dir + "/a.pcd", dir + "/soft.pmap");
+  EXPECT_FALSE(checkOutputNotInput({dir + "/a.pcd"}, dir + "/soft.pmap").ok());
+  EXPECT_TRUE(checkOutputNotInput({dir + "/a.pcd"}, dir + "/a.pmap").ok());
+  const Status s = checkOutputNotInput({dir + "/a.pcd"}, dir + "/a.pcd");
+  EXPECT_NE(s.message().find("refusing to overwrite an input cloud"), std::string::npos) << s.message();
 }
 
 TEST(CloudIo, AgreesWithPclOnRealFiles) {

@@ -22,6 +22,26 @@ std::string lower(std::string s) {
 
 Status bad(const std::string& path, const std::string& why) { return Status(StatusCode::kBadFormat, path + ": " + why); }
 
+/// a * b, false when it does not fit in a size_t (header counts are checked with this before
+/// anything is sized from them).
+bool mulFits(std::size_t a, std::size_t b, std::size_t* out) { return !__builtin_mul_overflow(a, b, out); }
+
+/// Fewest bytes an ascii point of `values` numbers can take: one digit each and a separator
+/// between them ("1 2 3").
+std::size_t minAsciiBytes(std::size_t values) { return std::max<std::size_t>(1, 2 * values - 1); }
+
+/// Refuses a point count the data bytes cannot hold, before memory is reserved for it.
+Status checkCount(const std::string& path, const char* what, std::size_t count, std::size_t bytes_per_point,
+                  std::size_t available) {
+  std::size_t need = 0;
+  if (!mulFits(count, bytes_per_point, &need) || need > available) {
+    return bad(path, std::string(what) + " is truncated: the header says " + std::to_string(count) +
+                         " points of at least " + std::to_string(bytes_per_point) + " bytes, the file has " +
+                         std::to_string(available) + " bytes of data");
+  }
+  return Status::Ok();
+}
+
 /// Reads one scalar of the given PCD/PLY type from raw bytes as double.
 double readScalar(const unsigned char* p, char type, int size, bool swap) {
   unsigned char b[8];
@@ -142,8 +162,16 @@ Status readPcd(const std::string& path, const std::string& bytes, PointCloud* cl
   }
   if (data_kind.empty()) return bad(path, "PCD header has no DATA line");
   if (fields.empty()) return bad(path, "PCD header has no FIELDS");
-  // WIDTH 0 / HEIGHT 0 with a correct POINTS line is common: trust POINTS then.
-  long n = points >= 0 ? points : (width >= 0 && height >= 0 ? width * height : -1);
+  // WIDTH 0 / HEIGHT 0 with a correct POINTS line is common: trust POINTS then. Otherwise
+  // WIDTH x HEIGHT, computed without overflow, must agree with POINTS.
+  long wh = -1;
+  if (width >= 0 && height >= 0 && __builtin_mul_overflow(width, height, &wh)) {
+    return bad(path, "PCD WIDTH x HEIGHT (" + std::to_string(width) + " x " + std::to_string(height) + ") overflows");
+  }
+  if (points >= 0 && wh > 0 && wh != points) {
+    return bad(path, "PCD POINTS " + std::to_string(points) + " disagrees with WIDTH x HEIGHT = " + std::to_string(wh));
+  }
+  const long n = points >= 0 ? points : wh;
   if (n < 0) return bad(path, "PCD header gives neither POINTS nor WIDTH and HEIGHT");
   std::size_t step = 0;
   int ix = -1, iy = -1, iz = -1;
@@ -152,8 +180,16 @@ Status readPcd(const std::string& path, const std::string& bytes, PointCloud* cl
     if (f.size != 1 && f.size != 2 && f.size != 4 && f.size != 8) return bad(path, "PCD field '" + f.name + "' has size " + std::to_string(f.size));
     if (f.type != 'F' && f.type != 'I' && f.type != 'U') return bad(path, "PCD field '" + f.name + "' has unknown TYPE");
     if (f.count < 1) return bad(path, "PCD field '" + f.name + "' has COUNT < 1");
+    if ((f.name == "x" || f.name == "y" || f.name == "z") && f.count != 1) {
+      return bad(path, "PCD field '" + f.name + "' has COUNT " + std::to_string(f.count) + " (x, y and z must have COUNT 1)");
+    }
+    std::size_t field_bytes = 0;
+    if (!mulFits(static_cast<std::size_t>(f.size), static_cast<std::size_t>(f.count), &field_bytes) ||
+        field_bytes > (1u << 20) || step + field_bytes > (1u << 20)) {
+      return bad(path, "PCD field '" + f.name + "' makes a point larger than 1 MiB (SIZE x COUNT)");
+    }
     f.offset = step;
-    step += static_cast<std::size_t>(f.size * f.count);
+    step += field_bytes;
     if (f.name == "x") ix = static_cast<int>(i);
     if (f.name == "y") iy = static_cast<int>(i);
     if (f.name == "z") iz = static_cast<int>(i);
@@ -163,9 +199,15 @@ Status readPcd(const std::string& path, const std::string& bytes, PointCloud* cl
   const Field& fy = fields[static_cast<std::size_t>(iy)];
   const Field& fz = fields[static_cast<std::size_t>(iz)];
   const std::size_t count = static_cast<std::size_t>(n);
-  cloud->points.reserve(cloud->points.size() + count);
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data()) + pos;
   const std::size_t available = bytes.size() - pos;
+  std::size_t values = 0;
+  for (const Field& f : fields) values += static_cast<std::size_t>(f.count);
+  if (data_kind == "ascii" || data_kind == "binary") {
+    const Status fits = checkCount(path, "PCD", count, data_kind == "ascii" ? minAsciiBytes(values) : step, available);
+    if (!fits.ok()) return fits;
+    cloud->points.reserve(cloud->points.size() + count);
+  }
 
   if (data_kind == "ascii") {
     std::vector<std::size_t> value_index(fields.size());
@@ -204,10 +246,6 @@ Status readPcd(const std::string& path, const std::string& bytes, PointCloud* cl
     return Status::Ok();
   }
   if (data_kind == "binary") {
-    if (available < count * step) {
-      return bad(path, "PCD is truncated: " + std::to_string(count) + " points need " + std::to_string(count * step) +
-                           " bytes of data, file has " + std::to_string(available));
-    }
     for (std::size_t i = 0; i < count; ++i) {
       const unsigned char* pt = data + i * step;
       addPoint(readScalar(pt + fx.offset, fx.type, fx.size, false), readScalar(pt + fy.offset, fy.type, fy.size, false),
@@ -221,7 +259,16 @@ Status readPcd(const std::string& path, const std::string& bytes, PointCloud* cl
     std::memcpy(&compressed, data, 4);
     std::memcpy(&uncompressed, data + 4, 4);
     if (available - 8 < compressed) return bad(path, "PCD is truncated: compressed block needs " + std::to_string(compressed) + " bytes");
-    if (uncompressed != count * step) return bad(path, "PCD compressed block size does not match POINTS");
+    std::size_t expected = 0;
+    if (!mulFits(count, step, &expected) || uncompressed != expected) {
+      return bad(path, "PCD compressed block size does not match POINTS");
+    }
+    // LZF expands at most ~90:1 (a 3-byte back reference copies 264 bytes).
+    if (static_cast<double>(uncompressed) > 100.0 * static_cast<double>(compressed) + 1024.0) {
+      return bad(path, "PCD compressed block of " + std::to_string(compressed) + " bytes cannot hold " +
+                           std::to_string(uncompressed) + " bytes");
+    }
+    cloud->points.reserve(cloud->points.size() + count);
     std::vector<unsigned char> raw(uncompressed);
     if (uncompressed > 0 && !lzfDecompress(data + 8, compressed, raw.data(), raw.size())) {
       return bad(path, "PCD compressed data is corrupt");
@@ -284,6 +331,8 @@ Status readPly(const std::string& path, const std::string& bytes, PointCloud* cl
       long c = -1;
       ls >> e.name >> c;
       if (c < 0) return bad(path, "PLY element line '" + line + "' has no count");
+      std::string extra;
+      if (ls >> extra) return bad(path, "PLY element line '" + line + "' has more than a name and a count");
       e.count = static_cast<std::size_t>(c);
       elements.push_back(e);
     } else if (key == "property") {
@@ -320,6 +369,9 @@ Status readPly(const std::string& path, const std::string& bytes, PointCloud* cl
     if (v.props[i].name == "z") iz = static_cast<int>(i);
   }
   if (ix < 0 || iy < 0 || iz < 0) return bad(path, "PLY vertex element has no x, y and z");
+  const std::size_t available = bytes.size() - pos;
+  const Status fits = checkCount(path, "PLY", v.count, format == "ascii" ? minAsciiBytes(v.props.size()) : step, available);
+  if (!fits.ok()) return fits;
   cloud->points.reserve(cloud->points.size() + v.count);
   if (format == "ascii") {
     std::istringstream in(bytes.substr(pos));
@@ -337,10 +389,6 @@ Status readPly(const std::string& path, const std::string& bytes, PointCloud* cl
     return Status::Ok();
   }
   const bool swap = format == "binary_big_endian";
-  const std::size_t available = bytes.size() - pos;
-  if (available < v.count * step) {
-    return bad(path, "PLY is truncated: " + std::to_string(v.count) + " vertices need " + std::to_string(v.count * step) + " bytes");
-  }
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data()) + pos;
   const Field& fx = v.props[static_cast<std::size_t>(ix)];
   const Field& fy = v.props[static_cast<std::size_t>(iy)];
@@ -405,6 +453,23 @@ Status loadCloudFile(const std::string& path, PointCloud* cloud, CloudLoadStats*
   if (!s.ok()) {
     cloud->points.resize(before);
     return s;
+  }
+  return Status::Ok();
+}
+
+Status checkOutputNotInput(const std::vector<std::string>& inputs, const std::string& output) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool output_exists = fs::exists(output, ec);
+  const fs::path out_canonical = fs::weakly_canonical(output, ec);
+  for (const std::string& in : inputs) {
+    std::error_code e1, e2;
+    const bool same = (output_exists && fs::equivalent(in, output, e1)) ||
+                      (!out_canonical.empty() && fs::weakly_canonical(in, e2) == out_canonical);
+    if (same) {
+      return Status(StatusCode::kInvalidArgument,
+                    "the output '" + output + "' is the input '" + in + "': refusing to overwrite an input cloud");
+    }
   }
   return Status::Ok();
 }

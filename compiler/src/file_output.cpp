@@ -2,6 +2,8 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -9,8 +11,16 @@
 namespace planemap::compiler {
 namespace {
 
+/// fsync, then rename: a crash after the rename must not leave an empty file at `path`.
 Status moveIntoPlace(const std::string& tmp, const std::string& path) {
   std::error_code ec;
+  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
+  const bool synced = fd >= 0 && ::fsync(fd) == 0;
+  if (fd >= 0) ::close(fd);
+  if (!synced) {
+    std::filesystem::remove(tmp, ec);
+    return Status(StatusCode::kIoError, "cannot write '" + path + "': fsync failed");
+  }
   std::filesystem::rename(tmp, path, ec);
   if (!ec) return Status::Ok();
   std::filesystem::remove(tmp, ec);

@@ -62,6 +62,15 @@ Status loadConfig(const std::string& config_file, const std::vector<std::string>
 
 int runBuild(const std::vector<std::string>& inputs, const std::string& output, const std::string& config_file,
              const std::vector<std::string>& sets, bool verbose, bool quiet, const std::string& stats_path) {
+  // Before anything is read or written: an output over an input would destroy the input.
+  const Status paths_ok = pc::checkOutputNotInput(inputs, output);
+  if (!paths_ok.ok()) return fail(paths_ok.message());
+  if (!stats_path.empty()) {
+    std::vector<std::string> taken = inputs;
+    taken.push_back(output);
+    const Status stats_ok = pc::checkOutputNotInput(taken, stats_path);
+    if (!stats_ok.ok()) return fail("--stats: " + stats_ok.message());
+  }
   pc::CompilerConfig config;
   const Status config_status = loadConfig(config_file, sets, &config);
   if (!config_status.ok()) return fail(config_status.message());
@@ -163,7 +172,7 @@ int runInspect(const std::string& path, bool json) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"planemapc: compile building point clouds into plane-graph maps (.pmap)", "planemapc"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
@@ -306,4 +315,17 @@ int main(int argc, char** argv) {
     return 0;
   }
   return 1;
+}
+
+// Any exception left (std::bad_alloc included) becomes one line and a non-zero exit.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return fail("out of memory");
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  } catch (...) {
+    return fail("unknown failure");
+  }
 }

@@ -54,6 +54,17 @@ expect_error "implausible --up" "60 deg" build "$dir/platform.pcd" -o "$dir/out.
 "$bin" build "$dir/platform.pcd" -o "$dir/u.pmap" --up 0,0,1 > "$dir/up.log"
 check "--up is used and said" 'grep -q "^level .*(given)" "$dir/up.log"'
 expect_error "output folder missing" "does not exist" build "$dir/platform.pcd" -o "$dir/no/dir/out.pmap"
+# The output over an input (also by another name) is refused before anything is written.
+cp "$dir/platform.pcd" "$dir/keep.pcd"
+sum_before=$(sha256sum < "$dir/keep.pcd")
+err=$("$bin" build "$dir/keep.pcd" -o "$dir/keep.pcd" 2>&1 >/dev/null); rc=$?
+check "output = input: refused" '[ $rc -ne 0 ] && printf "%s" "$err" | grep -q "refusing to overwrite an input cloud"'
+err=$("$bin" build "$dir/keep.pcd" -o "$dir/./keep.pcd" -q 2>&1 >/dev/null); rc=$?
+check "output = input by another path: refused" '[ $rc -ne 0 ]'
+ln -sf "$dir/keep.pcd" "$dir/link.pmap"
+err=$("$bin" build "$dir/keep.pcd" -o "$dir/link.pmap" -q 2>&1 >/dev/null); rc=$?
+check "output = a symlink to the input: refused" '[ $rc -ne 0 ]'
+check "the input is untouched" '[ "$(sha256sum < "$dir/keep.pcd")" = "$sum_before" ] && [ -z "$(ls "$dir" | grep "keep.pcd.tmp")" ]'
 printf 'not a map' > "$dir/junk.pmap"
 err=$("$bin" validate "$dir/junk.pmap" 2>&1); rc=$?
 check "validate refuses junk" '[ $rc -ne 0 ] && printf "%s" "$err" | grep -q "not an HDF5 file"'

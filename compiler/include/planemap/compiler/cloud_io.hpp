@@ -24,6 +24,11 @@ Status loadCloudFile(const std::string& path, PointCloud* cloud, CloudLoadStats*
 /// Reads and merges several files. Fails on the first bad file, or if nothing finite is left.
 Status loadClouds(const std::vector<std::string>& paths, PointCloud* cloud, CloudLoadStats* stats);
 
+/// Refuses an output path that is one of the inputs, also under another name (a symlink, a
+/// hard link, "./x.pcd"): compared with std::filesystem::equivalent where the output exists,
+/// by weakly_canonical path otherwise. Checked before anything is written.
+Status checkOutputNotInput(const std::vector<std::string>& inputs, const std::string& output);
+
 /// Hex SHA-256 of a byte string (FIPS 180-4).
 std::string sha256Hex(const std::string& bytes);
 
