@@ -344,5 +344,23 @@ TEST_F(MapHostileTest, RefusesValuesOutsideTheirRangeInTheFile) {
   EXPECT_TRUE(has(s, "/graph/vertex_positions row 0 lies")) << s.message();
 }
 
+// Every input a fuzz run found crashing or hanging, kept in fuzz/regressions/map_loader/:
+// each must come back as a refusal.
+TEST(MapFuzzRegressions, EveryKeptInputIsRefused) {
+  const fs::path dir = fs::path(PLANEMAP_SOURCE_DIR) / "fuzz" / "regressions" / "map_loader";
+  ASSERT_TRUE(fs::is_directory(dir));
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    Map m;
+    const auto t0 = std::chrono::steady_clock::now();
+    const Status s = readMap(e.path().string(), &m);
+    EXPECT_FALSE(s.ok()) << e.path();
+    EXPECT_NE(s.message().find(e.path().filename().string()), std::string::npos) << s.message();
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5)) << e.path();
+    ++files;
+  }
+  EXPECT_GE(files, 1);
+}
+
 }  // namespace
 }  // namespace planemap

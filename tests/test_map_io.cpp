@@ -2,6 +2,8 @@
 // edited, corrupted or truncated file.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -133,6 +135,23 @@ TEST_F(MapIoTest, WriteIsAtomicAndRefusesInvalidMaps) {
   const Status nodir = writeMap(makeTestMap(), dir_ + "/no/such/dir/map.pmap");
   EXPECT_EQ(nodir.code(), StatusCode::kIoError);
   EXPECT_NE(nodir.message().find("does not exist"), std::string::npos);
+}
+
+// A writer killed mid-write leaves map.pmap.tmp<PID>; the next write of that map removes it
+// once that process is gone, and leaves a live writer's file alone.
+TEST_F(MapIoTest, WriteRemovesTemporariesOfKilledWriters) {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);  // gone: its pid names no process now
+  const std::string stale = path_ + ".tmp" + std::to_string(child);
+  const std::string live = path_ + ".tmp" + std::to_string(::getppid());
+  std::ofstream(stale) << "half a map";
+  std::ofstream(live) << "another writer's";
+  ASSERT_TRUE(writeMap(makeTestMap(), path_).ok());
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+  fs::remove(live);
 }
 
 TEST_F(MapIoTest, CompressionKeepsGridsSmall) {

@@ -15,6 +15,11 @@ std::string shapeText(const std::vector<hsize_t>& d) {
   return s.str();
 }
 
+/// A dataset the writer makes has at most a few hundred chunks (about 2^18 values each).
+constexpr long kMaxChunksPerDataset = 65536;
+
+std::string dimsOf(const std::vector<hsize_t>& d) { return shapeText(d); }
+
 herr_t denyExternalLink(const char*, const char*, const char*, const char*, unsigned*, hid_t, void*) { return -1; }
 
 /// True if the current HDF5 error stack reports a failed Fletcher32 checksum.
@@ -175,13 +180,14 @@ void checkStorage(hid_t dataset, const std::string& path) {
   }
   const int filters = H5Pget_nfilters(dcpl.id);
   if (filters < 0) failRead(StatusCode::kBadFormat, path + ": its filters cannot be read");
-  bool deflate = false;
+  bool deflate = false, fletcher = false;
   for (int i = 0; i < filters; ++i) {
     unsigned flags = 0, config = 0;
     std::size_t cd_count = 0;
     const H5Z_filter_t f = H5Pget_filter2(dcpl.id, static_cast<unsigned>(i), &flags, &cd_count, nullptr, 0, nullptr, &config);
     if (f == H5Z_FILTER_DEFLATE) deflate = true;
-    else if (f != H5Z_FILTER_SHUFFLE && f != H5Z_FILTER_FLETCHER32) {
+    else if (f == H5Z_FILTER_FLETCHER32) fletcher = true;
+    else if (f != H5Z_FILTER_SHUFFLE) {
       failRead(StatusCode::kBadFormat, path + " uses filter " + std::to_string(f) +
                                            "; a map uses only shuffle, deflate and Fletcher32 (no filter plugins)");
     }
@@ -200,15 +206,47 @@ void checkStorage(hid_t dataset, const std::string& path) {
     if (rank <= 0 || H5Pget_chunk(dcpl.id, rank, chunk.data()) != rank) {
       failRead(StatusCode::kBadFormat, path + ": its chunk shape cannot be read");
     }
+    std::vector<hsize_t> per_dim(dims.size());
     double expected = 1.0;
     for (std::size_t k = 0; k < dims.size(); ++k) {
       if (chunk[k] == 0) failRead(StatusCode::kBadFormat, path + " has a chunk of extent 0");
-      expected *= static_cast<double>((dims[k] + chunk[k] - 1) / chunk[k]);
+      per_dim[k] = (dims[k] + chunk[k] - 1) / chunk[k];
+      expected *= static_cast<double>(per_dim[k]);
     }
-    hsize_t present = 0;
-    if (H5Dget_num_chunks(dataset, space.id, &present) < 0) failRead(StatusCode::kBadFormat, path + ": its chunk index cannot be read");
-    none = present == 0;
-    part = !none && static_cast<double>(present) < expected;
+    if (expected > static_cast<double>(kMaxChunksPerDataset)) {
+      failRead(StatusCode::kBadShape, path + " is cut into " + std::to_string(static_cast<long long>(expected)) +
+                                          " chunks, above the limit of " + std::to_string(kMaxChunksPerDataset));
+    }
+    // Every chunk, looked up by its coordinates: present, inside the file, stored with every
+    // filter, and long enough for its Fletcher32 checksum (HDF5 1.10 reads past its buffer
+    // on a shorter one: found by fuzz_map_loader).
+    const Hid file(H5Iget_file_id(dataset), H5Fclose);
+    hsize_t file_bytes = 0;
+    if (file.id < 0 || H5Fget_filesize(file.id, &file_bytes) < 0) failRead(StatusCode::kIoError, path + ": file size unknown");
+    std::vector<hsize_t> index(dims.size(), 0), offset(dims.size());
+    long missing = 0;
+    for (long n = 0; n < static_cast<long>(expected); ++n) {
+      for (std::size_t k = 0; k < dims.size(); ++k) offset[k] = index[k] * chunk[k];
+      unsigned mask = 0;
+      haddr_t addr = HADDR_UNDEF;
+      hsize_t bytes = 0;
+      if (H5Dget_chunk_info_by_coord(dataset, offset.data(), &mask, &addr, &bytes) < 0) {
+        failRead(StatusCode::kBadFormat, path + ": its chunk index cannot be read");
+      }
+      if (addr == HADDR_UNDEF) {
+        ++missing;
+      } else if (mask != 0 || bytes < (fletcher ? 5u : 1u) || addr > file_bytes || bytes > file_bytes - addr) {
+        failRead(StatusCode::kBadShape, path + ": the chunk at " + dimsOf(offset) + " is " + std::to_string(bytes) +
+                                            " bytes at " + std::to_string(addr) + (mask != 0 ? ", its filters skipped" : "") +
+                                            ": not a chunk this file can hold");
+      }
+      for (std::size_t k = dims.size(); k-- > 0;) {  // the next chunk coordinate, last dimension fastest
+        if (++index[k] < per_dim[k]) break;
+        index[k] = 0;
+      }
+    }
+    none = missing == static_cast<long>(expected);
+    part = !none && missing > 0;
   } else {
     H5D_space_status_t status = H5D_SPACE_STATUS_ERROR;
     if (H5Dget_space_status(dataset, &status) < 0) status = H5D_SPACE_STATUS_NOT_ALLOCATED;

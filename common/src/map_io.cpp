@@ -5,9 +5,11 @@
 
 #include <H5Cpp.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -172,6 +174,23 @@ void writeContents(H5::H5File& file, const Map& map, const MapWriteConfig& cfg) 
   writeDataset(graph, "edge_cost", H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE, {ne}, ecost.data(), cfg);
 }
 
+/// Removes the temporary files earlier writers of `target` left when they were killed
+/// (`<name>.tmp<PID>` of a process that no longer runs).
+void removeStaleTemporaries(const fs::path& dir, const fs::path& target) {
+  const std::string prefix = target.filename().string() + ".tmp";
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid <= 0 || pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    std::error_code rm;
+    fs::remove(it->path(), rm);
+  }
+}
+
 /// fsync of a closed file by path; true on success.
 bool syncFile(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -195,6 +214,7 @@ Status writeMap(const Map& map, const std::string& path, const MapWriteConfig& c
   if (!fs::is_directory(dir, ec)) {
     return Status(StatusCode::kIoError, "cannot write '" + path + "': folder '" + dir.string() + "' does not exist");
   }
+  removeStaleTemporaries(dir, target);
   const std::string tmp = path + ".tmp" + std::to_string(::getpid());
   H5::Exception::dontPrint();
   try {

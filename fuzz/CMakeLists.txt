@@ -1,0 +1,20 @@
+# libFuzzer targets (PLANEMAP_FUZZ=ON, clang only; off by default so the normal build and CI
+# are unaffected). scripts/fuzz configures build-fuzz/ with clang-14 and runs one target.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "PLANEMAP_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14")
+endif()
+# The library under test instrumented for coverage and ASan/UBSan; HDF5 itself is the
+# system's, uninstrumented (ASan still sees its memcpy/memset into our buffers).
+target_compile_options(planemap_common PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+target_link_options(planemap_common PUBLIC -fsanitize=address,undefined)
+
+add_executable(fuzz_map_loader fuzz_map_loader.cpp)
+target_link_libraries(fuzz_map_loader PRIVATE planemap::common hdf5::hdf5)
+target_compile_options(fuzz_map_loader PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_link_options(fuzz_map_loader PRIVATE -fsanitize=fuzzer,address,undefined)
+planemap_set_warnings(fuzz_map_loader)
+
+# Writes the seed corpus: small valid maps written by writeMap.
+add_executable(fuzz_write_seeds write_seeds.cpp)
+target_link_libraries(fuzz_write_seeds PRIVATE planemap::common)
+planemap_set_warnings(fuzz_write_seeds)
