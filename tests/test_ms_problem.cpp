@@ -62,7 +62,7 @@ TEST(MsProblem, JacobianMatchesFiniteDifferences) {
   std::vector<int> rows(static_cast<std::size_t>(nnz)), cols(static_cast<std::size_t>(nnz));
   p.jacobianStructure(rows.data(), cols.data());
   std::mt19937 rng(7);
-  int kinds_seen[5] = {0, 0, 0, 0, 0};
+  int kinds_seen[6] = {0, 0, 0, 0, 0, 0};  // one per MsProblem::RowKind (six: kArcLength too)
   for (int trial = 0; trial < 4; ++trial) {
     std::vector<double> x = randomPoint(p, &rng);
     std::vector<double> jac(static_cast<std::size_t>(nnz));

@@ -84,5 +84,27 @@ TEST(RuntimeRobustness, ASegmentCountPastAnIntIsRefusedNotOverflowed) {
   EXPECT_NE(r.message.find("above optimizer.max_segments = 5000"), std::string::npos) << r.message;
 }
 
+// A start at 50 m/s or turning at 1e9 rad/s is refused at once (issue 16: Ipopt took 2-7 s
+// to fail), by plan and replan alike; one within the check's tolerance is planned.
+TEST(RuntimeRobustness, RefusesAbsurdStartStatesUpFront) {
+  const auto& c = compiledScene("platform");
+  const Planner planner(c.map);
+  Query q = queryOf(c.scene.queries.front());
+  const PlanResult fine = planner.plan(q);
+  ASSERT_EQ(fine.status, PlanStatus::kOk) << fine.message;
+  for (const auto& [v, omega] : {std::pair{50.0, 0.0}, std::pair{-50.0, 0.0}, std::pair{0.0, 1e9}}) {
+    Query bad = q;
+    bad.start_v_mps = v;
+    bad.start_omega_radps = omega;
+    const auto t0 = std::chrono::steady_clock::now();
+    const PlanResult r = planner.plan(bad);
+    const PlanResult w = planner.replan(bad, fine);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(200));
+    EXPECT_EQ(r.status, PlanStatus::kInvalidInput) << r.message;
+    EXPECT_EQ(w.status, PlanStatus::kInvalidInput) << w.message;
+    EXPECT_NE(r.message.find(v != 0.0 ? "robot.v_max_mps" : "robot.omega_max_radps"), std::string::npos) << r.message;
+  }
+}
+
 }  // namespace
 }  // namespace planemap::runtime

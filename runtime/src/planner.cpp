@@ -36,6 +36,29 @@ Planner::Planner(const Map& map, PlannerConfig config) : map_(map), config_(std:
   if (!s.ok()) throw Error(s);
 }
 
+namespace {
+
+/// Why the start state is beyond any limit the robot keeps ("" if it is not): refused up front
+/// (Ipopt took seconds to fail on a start at 50 m/s). The 50 Hz check's tolerance is allowed,
+/// so a replan from a state of an ok plan always passes.
+std::string absurdStartState(const Query& q, const PlannerConfig& config) {
+  const double slack = 1.0 + config.optimizer.check_tolerance;
+  char buf[160];
+  if (std::abs(q.start_v_mps) > config.robot.v_max_mps * slack) {
+    std::snprintf(buf, sizeof(buf), "the start speed %.3g m/s is beyond robot.v_max_mps = %.3g m/s", q.start_v_mps,
+                  config.robot.v_max_mps);
+    return buf;
+  }
+  if (std::abs(q.start_omega_radps) > config.robot.omega_max_radps * slack) {
+    std::snprintf(buf, sizeof(buf), "the start turn rate %.3g rad/s is beyond robot.omega_max_radps = %.3g rad/s",
+                  q.start_omega_radps, config.robot.omega_max_radps);
+    return buf;
+  }
+  return "";
+}
+
+}  // namespace
+
 PlanResult Planner::plan(const Query& q) const {
   PlanResult result;
   auto fail = [&](PlanStatus status, std::string message) {
@@ -49,6 +72,8 @@ PlanResult Planner::plan(const Query& q) const {
     return fail(PlanStatus::kInvalidInput, "the start pose or state is not finite");
   if (!q.goal.position.allFinite() || !std::isfinite(q.goal.yaw_rad))
     return fail(PlanStatus::kInvalidInput, "the goal pose is not finite");
+  const std::string absurd = absurdStartState(q, config_);
+  if (!absurd.empty()) return fail(PlanStatus::kInvalidInput, absurd);
   if (Clock::now() > q.deadline) return fail(PlanStatus::kTimedOut, "the deadline had passed before planning started");
 
   // Locate.
@@ -149,7 +174,7 @@ PlanResult Planner::replan(const Query& q, const PlanResult& previous) const {
   };
   if (!w || w->map != &map_ || previous.status != PlanStatus::kOk || !same(w->goal, q.goal) ||
       !q.start.position.allFinite() || !std::isfinite(q.start.yaw_rad) || !std::isfinite(q.start_v_mps) ||
-      !std::isfinite(q.start_omega_radps) || Clock::now() > q.deadline)
+      !std::isfinite(q.start_omega_radps) || !absurdStartState(q, config_).empty() || Clock::now() > q.deadline)
     return plan(q);
   const auto t0 = Clock::now();
   // Where the start lies on the previous trajectory: the nearest of its samples at 20 Hz, then

@@ -124,7 +124,9 @@ static int run(int argc, char** argv) {
   app.add_option("--config", config_file, "planner config YAML (see docs/parameters-runtime.md)");
   app.add_option("--set", sets, "override one parameter: key=value (repeatable)");
   app.add_option("-o,--output", output, "write the sampled trajectory: .csv or .json");
-  app.add_option("--rate", rate_hz, "sampling rate of --output [Hz]")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--rate", rate_hz, "sampling rate of --output [Hz], 0.001 .. 10000")
+      ->check(CLI::Range(0.001, 10000.0))
+      ->capture_default_str();
   app.footer("Exit status: 0 planned; 1 bad arguments, config or map; 2 the planner failed (status printed).");
   app.add_flag("--json", json, "print the outcome as one JSON object");
   app.add_flag("--print-config", print_config, "print the config (defaults, --config, --set) as YAML and exit");
@@ -132,7 +134,8 @@ static int run(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    return fail(e.what() + std::string(" (see --help)"));  // exit 1, as the footer says
   }
 
   rt::PlannerConfig config;

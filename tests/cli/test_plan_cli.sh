@@ -58,6 +58,8 @@ expect_error "bad --set" 1 "robot.v_max_mps" "$dir/p.pmap" "${Q[@]}" --set robot
 expect_error "unknown --set key" 1 "unknown config key" "$dir/p.pmap" "${Q[@]}" --set robot.wings=2
 expect_error "start off every plane" 2 "start_outside_map" "$dir/p.pmap" --start 500,500,0,0 --goal 14,4,1.6,0
 expect_error "NaN start" 2 "invalid_input" "$dir/p.pmap" --start nan,10,0,0 --goal 14,4,1.6,0
+expect_error "absurd sampling rate" 1 "rate" "$dir/p.pmap" "${Q[@]}" --rate 1e12
+expect_error "start at 50 m/s" 2 "robot.v_max_mps" "$dir/p.pmap" "${Q[@]}" --start-v 50
 expect_error "start in the divider wall" 2 "start_occupied" "$dir/p.pmap" --start 15,1,0,0 --goal 14,4,1.6,0
 expect_error "deadline too short" 2 "timed_out" "$dir/p.pmap" "${Q[@]}" --deadline-ms 5
 
