@@ -142,6 +142,30 @@ TEST(CloudIo, RefusesHeaderCountsTheDataCannotHold) {
   }
 }
 
+// A number beyond float's range is a non-finite point as stored (fuzz_cloud_reader found
+// 7.7e81 kept as infinity); every kept fuzz input reads to finite points or a refusal.
+TEST(CloudIo, ValuesBeyondFloatRangeAreDroppedAsNonFinite) {
+  const std::string dir = testing::scratchDir("cloud_io_float_range");
+  writeText(dir + "/f.xyz", "1e81,2,3\n4,5,6\n7,-1e300,9\n");
+  PointCloud c;
+  CloudLoadStats st;
+  ASSERT_TRUE(loadCloudFile(dir + "/f.xyz", &c, &st).ok());
+  ASSERT_EQ(c.points.size(), 1u);
+  EXPECT_EQ(c.points[0], Point3f(4, 5, 6));
+  EXPECT_EQ(st.non_finite_dropped, 2u);
+  namespace fs = std::filesystem;
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(PLANEMAP_SOURCE_DIR) / "fuzz" / "regressions" / "cloud_reader")) {
+    PointCloud k;
+    CloudLoadStats ks;
+    const Status s = loadCloudFile(e.path().string(), &k, &ks);
+    for (const Point3f& p : k.points) EXPECT_TRUE(p.allFinite()) << e.path();
+    EXPECT_TRUE(s.ok() || k.points.empty()) << e.path();
+    ++files;
+  }
+  EXPECT_GE(files, 1);
+}
+
 TEST(CloudIo, RefusesAnOutputThatIsAnInput) {
   namespace fs = std::filesystem;
   const std::string dir = testing::scratchDir("cloud_io_output");

@@ -105,11 +105,14 @@ struct Field {
 
 void addPoint(double x, double y, double z, PointCloud* cloud, CloudLoadStats* stats) {
   ++stats->points_read;
-  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
+  // Finite as stored: a value beyond float's range (1e81 in a text file) becomes infinite
+  // (found by fuzz_cloud_reader).
+  const Point3f p(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+  if (!p.allFinite()) {
     ++stats->non_finite_dropped;
     return;
   }
-  cloud->points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+  cloud->points.push_back(p);
 }
 
 Status readPcd(const std::string& path, const std::string& bytes, PointCloud* cloud, CloudLoadStats* stats) {

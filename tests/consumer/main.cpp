@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   p.grid.rows = 2;
   p.grid.cols = 3;
   p.grid.states.assign(6, 1);
-  p.grid.esdf_m.assign(6, 0.5f);
+  p.grid.esdf_m.assign(6, 0.2f);  // within the 2 x 3 grid's diagonal (validateMap checks it)
   map.planes.push_back(p);
   planemap::Status s = planemap::writeMap(map, argv[1]);
   if (!s.ok()) {
