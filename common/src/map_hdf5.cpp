@@ -209,7 +209,9 @@ void checkStorage(hid_t dataset, const std::string& path) {
     std::vector<hsize_t> per_dim(dims.size());
     double expected = 1.0;
     for (std::size_t k = 0; k < dims.size(); ++k) {
-      if (chunk[k] == 0) failRead(StatusCode::kBadFormat, path + " has a chunk of extent 0");
+      if (chunk[k] == 0 || chunk[k] > dims[k]) {  // the writer's chunks never exceed the extent
+        failRead(StatusCode::kBadShape, path + " has chunks of " + shapeText(chunk) + " for an extent of " + shapeText(dims));
+      }
       per_dim[k] = (dims[k] + chunk[k] - 1) / chunk[k];
       expected *= static_cast<double>(per_dim[k]);
     }
