@@ -9,6 +9,9 @@ planemap_add_library(common SOURCES
   src/map.cpp
   src/map_layout.cpp
   src/map_io.cpp
+  src/map_read.cpp
+  src/map_hdf5.cpp
+  src/map_validate.cpp
   src/geometry.cpp
   src/map_explain.cpp
   src/grid_search.cpp

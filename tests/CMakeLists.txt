@@ -20,6 +20,8 @@ endfunction()
 
 planemap_add_test(test_map_io SOURCES test_map_io.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
 planemap_add_test(test_map_layout SOURCES test_map_layout.cpp LIBS planemap::common)
+planemap_add_test(test_map_hostile SOURCES test_map_hostile.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
+planemap_add_test(test_map_validate SOURCES test_map_validate.cpp test_support.cpp LIBS planemap::common)
 planemap_add_test(test_geometry SOURCES test_geometry.cpp LIBS planemap::common)
 planemap_add_test(test_grid_search SOURCES test_grid_search.cpp LIBS planemap::common)
 planemap_add_test(test_scenes SOURCES test_scenes.cpp LIBS planemap_scenes)
@@ -98,6 +100,8 @@ if(TARGET planemap_runtime)
     planemap_add_test(test_map_explain SOURCES test_map_explain.cpp compiled_scene.cpp
                       LIBS planemap::runtime planemap::compiler planemap_scenes)
     planemap_add_test(test_runtime_plan SOURCES test_runtime_plan.cpp compiled_scene.cpp plan_checks.cpp
+                      LIBS planemap::runtime planemap::compiler planemap_scenes)
+    planemap_add_test(test_runtime_robustness SOURCES test_runtime_robustness.cpp compiled_scene.cpp plan_checks.cpp
                       LIBS planemap::runtime planemap::compiler planemap_scenes)
     add_test(NAME cli_planemap_plan COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plan_cli.sh"
              $<TARGET_FILE:planemap-plan> $<TARGET_FILE:planemapc> $<TARGET_FILE:planemap-scenes>

@@ -2,6 +2,8 @@
 // edited, corrupted or truncated file.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -135,6 +137,23 @@ TEST_F(MapIoTest, WriteIsAtomicAndRefusesInvalidMaps) {
   EXPECT_NE(nodir.message().find("does not exist"), std::string::npos);
 }
 
+// A writer killed mid-write leaves map.pmap.tmp<PID>; the next write of that map removes it
+// once that process is gone, and leaves a live writer's file alone.
+TEST_F(MapIoTest, WriteRemovesTemporariesOfKilledWriters) {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);  // gone: its pid names no process now
+  const std::string stale = path_ + ".tmp" + std::to_string(child);
+  const std::string live = path_ + ".tmp" + std::to_string(::getppid());
+  std::ofstream(stale) << "half a map";
+  std::ofstream(live) << "another writer's";
+  ASSERT_TRUE(writeMap(makeTestMap(), path_).ok());
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+  fs::remove(live);
+}
+
 TEST_F(MapIoTest, CompressionKeepsGridsSmall) {
   // 2 planes of 800 cells: 2 * 800 * 5 bytes raw; shuffle + deflate must beat that.
   MapFileSizes sizes;
@@ -163,12 +182,18 @@ TEST_F(MapIoTest, RefusesNonHdf5File) {
 TEST_F(MapIoTest, FormatOneOneFieldsRoundTripAndOlderFilesLoad) {
   Map map = makeTestMap();
   map.meta.up = Vec3(0.03, -0.02, 1.0).normalized();
+  // Inclinations are measured from up (validateMap checks them against the normals).
+  for (Plane& p : map.planes) p.inclination_rad = std::acos(std::abs(p.normal().dot(map.meta.up)));
   map.connections[0].status = JoinStatus::kBlocked;
   ASSERT_TRUE(writeMap(map, path_).ok());
   Map loaded;
   ASSERT_TRUE(readMap(path_, &loaded).ok());
   EXPECT_EQ(loaded.meta.up, map.meta.up);
   EXPECT_EQ(loaded.connections[0].status, JoinStatus::kBlocked);
+  // A 1.0 file has no up: its inclinations are from world z, as the test map's.
+  Map z_up = makeTestMap();
+  z_up.connections[0].status = JoinStatus::kBlocked;
+  ASSERT_TRUE(writeMap(z_up, path_).ok());
   const hid_t f = openForEdit();
   ASSERT_GE(H5Adelete(f, "up"), 0);
   ASSERT_GE(H5Ldelete(f, "/connections/status", H5P_DEFAULT), 0);

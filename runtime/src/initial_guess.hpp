@@ -43,6 +43,9 @@ struct InitialGuess {
   std::vector<double> clearance_floor_m;
   std::vector<double> max_length_m;  ///< per segment: narrow_segment_length_m where the floor is lowered (MsProblemSpec::max_length_m)
   double goal_theta = 0.0;        ///< the goal yaw as θ, unwrapped next to the arriving heading
+  /// Set when the route needs more than optimizer.max_segments segments (at least this many
+  /// counted so far): the guess is then incomplete and no problem may be built from it.
+  double too_many_segments = 0.0;
 };
 
 InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const PlannerConfig& config);

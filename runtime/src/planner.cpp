@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "initial_guess.hpp"
@@ -36,6 +37,29 @@ Planner::Planner(const Map& map, PlannerConfig config) : map_(map), config_(std:
   if (!s.ok()) throw Error(s);
 }
 
+namespace {
+
+/// Why the start state is beyond any limit the robot keeps ("" if it is not): refused up front
+/// (Ipopt took seconds to fail on a start at 50 m/s). The 50 Hz check's tolerance is allowed,
+/// so a replan from a state of an ok plan always passes.
+std::string absurdStartState(const Query& q, const PlannerConfig& config) {
+  const double slack = 1.0 + config.optimizer.check_tolerance;
+  char buf[160];
+  if (std::abs(q.start_v_mps) > config.robot.v_max_mps * slack) {
+    std::snprintf(buf, sizeof(buf), "the start speed %.3g m/s is beyond robot.v_max_mps = %.3g m/s", q.start_v_mps,
+                  config.robot.v_max_mps);
+    return buf;
+  }
+  if (std::abs(q.start_omega_radps) > config.robot.omega_max_radps * slack) {
+    std::snprintf(buf, sizeof(buf), "the start turn rate %.3g rad/s is beyond robot.omega_max_radps = %.3g rad/s",
+                  q.start_omega_radps, config.robot.omega_max_radps);
+    return buf;
+  }
+  return "";
+}
+
+}  // namespace
+
 PlanResult Planner::plan(const Query& q) const {
   PlanResult result;
   auto fail = [&](PlanStatus status, std::string message) {
@@ -49,6 +73,8 @@ PlanResult Planner::plan(const Query& q) const {
     return fail(PlanStatus::kInvalidInput, "the start pose or state is not finite");
   if (!q.goal.position.allFinite() || !std::isfinite(q.goal.yaw_rad))
     return fail(PlanStatus::kInvalidInput, "the goal pose is not finite");
+  const std::string absurd = absurdStartState(q, config_);
+  if (!absurd.empty()) return fail(PlanStatus::kInvalidInput, absurd);
   if (Clock::now() > q.deadline) return fail(PlanStatus::kTimedOut, "the deadline had passed before planning started");
 
   // Locate.
@@ -133,6 +159,13 @@ PlanResult Planner::plan(const Query& q) const {
   guess_input.start_omega = spec.start_omega;
   guess_input.goal_yaw = q.goal.yaw_rad;
   const InitialGuess guess = makeInitialGuess(map_, guess_input, config_);
+  if (guess.too_many_segments > 0.0) {
+    char need[32];
+    std::snprintf(need, sizeof(need), "%.3g", guess.too_many_segments);
+    return fail(PlanStatus::kProblemTooLarge, std::string("the route would need at least ") + need +
+                                                 " segments, above optimizer.max_segments = " +
+                                                 std::to_string(config_.optimizer.max_segments));
+  }
   spec.segments_per_part = guess.segments_per_part;
   spec.goal_theta = guess.goal_theta;
   spec.clearance_floor_m = guess.clearance_floor_m;
@@ -152,7 +185,7 @@ PlanResult Planner::replan(const Query& q, const PlanResult& previous) const {
   };
   if (!w || w->map != &map_ || previous.status != PlanStatus::kOk || !same(w->goal, q.goal) ||
       !q.start.position.allFinite() || !std::isfinite(q.start.yaw_rad) || !std::isfinite(q.start_v_mps) ||
-      !std::isfinite(q.start_omega_radps) || Clock::now() > q.deadline)
+      !std::isfinite(q.start_omega_radps) || !absurdStartState(q, config_).empty() || Clock::now() > q.deadline)
     return plan(q);
   const auto t0 = Clock::now();
   // Where the start lies on the previous trajectory: the nearest of its samples at 20 Hz, then

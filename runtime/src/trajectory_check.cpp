@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "planemap/runtime/esdf_lookup.hpp"
 #include "planemap/runtime/speed_limit.hpp"
@@ -67,7 +68,8 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const Map& map, co
     for (const Endpoint& end : ends)
       if (end.ratio < 1.0 && (s.position - end.position).norm() < limits.safety_distance_m)
         required = std::min(required, std::max(end.ratio, 1e-3));
-    const double e = esdfBilinear(p.grid, xy) / limits.safety_distance_m / required;
+    double e = esdfBilinear(p.grid, xy) / limits.safety_distance_m / required;
+    if (!std::isfinite(e)) e = -std::numeric_limits<double>::infinity();  // no position: no clearance, never "ok"
     if (e < out.min_esdf_ratio) out.min_esdf_ratio = e, out.min_esdf_time_s = s.t;
     double here = std::max({std::abs(s.v) / V, std::abs(s.omega) / limits.omega_max_radps + std::abs(s.v) / V,
                             std::abs(s.accel) / limits.accel_max_mps2}) - 1.0;

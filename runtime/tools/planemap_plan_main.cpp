@@ -92,7 +92,12 @@ Status writeTrajectory(const rt::PlanResult& plan, const planemap::Map& map, con
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
     f << out.str();
-    if (!f.good()) return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
+    f.flush();
+    if (!f.good()) {
+      f.close();
+      std::remove(tmp.c_str());
+      return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
+    }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
@@ -103,7 +108,7 @@ Status writeTrajectory(const rt::PlanResult& plan, const planemap::Map& map, con
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"planemap-plan: plan a trajectory on a plane-graph map (.pmap)", "planemap-plan"};
   app.set_version_flag("--version", std::string("planemap-plan ") + PLANEMAP_VERSION_STRING);
   std::string map_path, start_text, goal_text, config_file, output;
@@ -119,7 +124,9 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_file, "planner config YAML (see docs/parameters-runtime.md)");
   app.add_option("--set", sets, "override one parameter: key=value (repeatable)");
   app.add_option("-o,--output", output, "write the sampled trajectory: .csv or .json");
-  app.add_option("--rate", rate_hz, "sampling rate of --output [Hz]")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--rate", rate_hz, "sampling rate of --output [Hz], 0.001 .. 10000")
+      ->check(CLI::Range(0.001, 10000.0))
+      ->capture_default_str();
   app.footer("Exit status: 0 planned; 1 bad arguments, config or map; 2 the planner failed (status printed).");
   app.add_flag("--json", json, "print the outcome as one JSON object");
   app.add_flag("--print-config", print_config, "print the config (defaults, --config, --set) as YAML and exit");
@@ -127,7 +134,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    return fail(e.what() + std::string(" (see --help)"));  // exit 1, as the footer says
   }
 
   rt::PlannerConfig config;
@@ -216,4 +224,17 @@ int main(int argc, char** argv) {
     if (!json) std::printf("wrote %s\n", output.c_str());
   }
   return 0;
+}
+
+// Any exception left (std::bad_alloc included) becomes one line and a non-zero exit.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return fail("out of memory");
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  } catch (...) {
+    return fail("unknown failure");
+  }
 }

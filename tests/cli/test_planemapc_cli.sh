@@ -65,6 +65,17 @@ check "explain: a 10 deg robot is told the ramp is too steep (exit 2)" '[ $rc -e
 check "explain --json has the documented keys" 'for k in from_plane to_plane joined summary start_side goal_side pairs planes connection reason where gap_m; do grep -q "\"$k\"" "$dir/e.json" || exit 1; done && grep -q "\"joined\": false" "$dir/e.json"'
 expect_error "explain: malformed point" "is not x,y,z" explain "$dir/p.pmap" --from 2,5 --to 14,4,1.6
 expect_error "explain: point on no plane" "on no plane" explain "$dir/p.pmap" --from 2,5,0 --to 14,4,9
+# The output over an input (also by another name) is refused before anything is written.
+cp "$dir/platform.pcd" "$dir/keep.pcd"
+sum_before=$(sha256sum < "$dir/keep.pcd")
+err=$("$bin" build "$dir/keep.pcd" -o "$dir/keep.pcd" 2>&1 >/dev/null); rc=$?
+check "output = input: refused" '[ $rc -ne 0 ] && printf "%s" "$err" | grep -q "refusing to overwrite an input cloud"'
+err=$("$bin" build "$dir/keep.pcd" -o "$dir/./keep.pcd" -q 2>&1 >/dev/null); rc=$?
+check "output = input by another path: refused" '[ $rc -ne 0 ]'
+ln -sf "$dir/keep.pcd" "$dir/link.pmap"
+err=$("$bin" build "$dir/keep.pcd" -o "$dir/link.pmap" -q 2>&1 >/dev/null); rc=$?
+check "output = a symlink to the input: refused" '[ $rc -ne 0 ]'
+check "the input is untouched" '[ "$(sha256sum < "$dir/keep.pcd")" = "$sum_before" ] && [ -z "$(ls "$dir" | grep "keep.pcd.tmp")" ]'
 printf 'not a map' > "$dir/junk.pmap"
 err=$("$bin" validate "$dir/junk.pmap" 2>&1); rc=$?
 check "validate refuses junk" '[ $rc -ne 0 ] && printf "%s" "$err" | grep -q "not an HDF5 file"'
