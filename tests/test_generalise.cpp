@@ -16,15 +16,15 @@ namespace planemap::testing {
 namespace {
 
 // Measured on these seeds on 2026-12-21 (docs/benchmarks.md): plane recall 74.7 %, precision
-// 79.9 %, connection recall 48.6 %, 6 false joins, graph path 44.7 %, 118 of the 130 queries
+// 85.2 %, connection recall 48.6 %, 6 false joins, graph path 44.7 %, 127 of the 130 queries
 // with a graph path planned ok. A floor sits just under its figure; the planned share has more
 // room, since an optimisation near its iteration limit may end either way on another machine.
 constexpr double kPlaneRecallFloor = 0.73;
-constexpr double kPlanePrecisionFloor = 0.78;
+constexpr double kPlanePrecisionFloor = 0.83;
 constexpr double kConnectionRecallFloor = 0.47;
 constexpr int kFalseJoinsCeiling = 8;
 constexpr double kGraphPathFloor = 0.43;
-constexpr double kPlannedOfPathFloor = 0.85;
+constexpr double kPlannedOfPathFloor = 0.93;
 
 TEST(Generalise, TwentyRandomBuildingsKeepTheirRates) {
   SweepOptions options;
