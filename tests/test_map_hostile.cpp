@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "planemap/common/map_io.hpp"
+#include "map_file_test.hpp"
 #include "test_support.hpp"
 
 namespace planemap {
@@ -19,19 +20,9 @@ namespace {
 namespace fs = std::filesystem;
 using testing::makeTestMap;
 
-class MapHostileTest : public ::testing::Test {
+class MapHostileTest : public testing::MapFileTest {
  protected:
-  void SetUp() override {
-    dir_ = testing::scratchDir(std::string("hostile_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    path_ = dir_ + "/map.pmap";
-    ASSERT_TRUE(writeMap(makeTestMap(), path_).ok());
-  }
-
-  hid_t openForEdit() {
-    const hid_t f = H5Fopen(path_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    EXPECT_GE(f, 0);
-    return f;
-  }
+  MapHostileTest() : MapFileTest("hostile_") {}
 
   /// Replaces attribute `name` of object `obj` by one of `type` over `space` holding `data`.
   void replaceAttribute(const std::string& obj, const std::string& name, hid_t type, hid_t space, const void* data) {
@@ -100,8 +91,6 @@ class MapHostileTest : public ::testing::Test {
   }
 
   static bool has(const Status& s, const std::string& text) { return s.message().find(text) != std::string::npos; }
-
-  std::string dir_, path_;
 };
 
 // The stack buffer overflow of issue 16: /:format as a variable-length string array.

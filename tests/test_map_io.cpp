@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "planemap/common/map_io.hpp"
+#include "map_file_test.hpp"
 #include "test_support.hpp"
 
 namespace planemap {
@@ -18,20 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 using testing::makeTestMap;
 
-class MapIoTest : public ::testing::Test {
+class MapIoTest : public testing::MapFileTest {
  protected:
-  void SetUp() override {
-    dir_ = testing::scratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
-    path_ = dir_ + "/map.pmap";
-    ASSERT_TRUE(writeMap(makeTestMap(), path_).ok());
-  }
-
-  /// Opens the file for editing with the HDF5 C API.
-  hid_t openForEdit() {
-    const hid_t f = H5Fopen(path_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    EXPECT_GE(f, 0);
-    return f;
-  }
 
   /// Replaces a dataset by one of the given type, shape and contents (no filters).
   void replaceDataset(const std::string& name, hid_t type, std::vector<hsize_t> dims, const void* data) {
@@ -50,8 +39,6 @@ class MapIoTest : public ::testing::Test {
     Map m;
     return readMap(path_, &m);
   }
-
-  std::string dir_, path_;
 };
 
 void expectMapsEqual(const Map& a, const Map& b) {

@@ -19,6 +19,7 @@
 #include "file_output.hpp"
 #include "planemap/version.hpp"
 #include "planemapc_explain.hpp"
+#include "planemap/common/guarded_main.hpp"
 
 namespace pc = planemap::compiler;
 using planemap::Status;
@@ -339,15 +340,4 @@ static int run(int argc, char** argv) {
   return 1;
 }
 
-// Any exception left (std::bad_alloc included) becomes one line and a non-zero exit.
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::bad_alloc&) {
-    return fail("out of memory");
-  } catch (const std::exception& e) {
-    return fail(e.what());
-  } catch (...) {
-    return fail("unknown failure");
-  }
-}
+int main(int argc, char** argv) { return planemap::guardedMain(run, fail, argc, argv); }

@@ -14,6 +14,7 @@
 #include "planemap/runtime/speed_limit.hpp"
 #include "planemap/version.hpp"
 #include "planner_config_yaml.hpp"
+#include "planemap/common/guarded_main.hpp"
 
 namespace rt = planemap::runtime;
 using planemap::Status;
@@ -226,15 +227,4 @@ static int run(int argc, char** argv) {
   return 0;
 }
 
-// Any exception left (std::bad_alloc included) becomes one line and a non-zero exit.
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::bad_alloc&) {
-    return fail("out of memory");
-  } catch (const std::exception& e) {
-    return fail(e.what());
-  } catch (...) {
-    return fail("unknown failure");
-  }
-}
+int main(int argc, char** argv) { return planemap::guardedMain(run, fail, argc, argv); }
