@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace planemap {
 
@@ -96,6 +97,18 @@ bool switchGate(const Isometry3& a, const Isometry3& b, const Vec3& e0, const Ve
   }
   *eta_lo = *eta_hi = closest;
   return false;
+}
+
+bool parseVec3(const std::string& text, Vec3* out) {
+  std::istringstream in(text);
+  char c1 = 0, c2 = 0;
+  double x, y, z;
+  std::string rest;
+  if (!(in >> x >> c1 >> y >> c2 >> z) || c1 != ',' || c2 != ',' || (in >> rest)) return false;
+  const Vec3 v(x, y, z);
+  if (!v.allFinite()) return false;
+  *out = v;
+  return true;
 }
 
 }  // namespace planemap

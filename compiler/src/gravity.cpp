@@ -11,6 +11,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "planemap/common/geometry.hpp"
 #include "planemap/compiler/stages.hpp"
 
 namespace planemap::compiler {
@@ -19,14 +20,8 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 bool parseUp(const std::string& text, Vec3* up) {
-  std::istringstream in(text);
-  char c1 = 0, c2 = 0;
-  double x, y, z;
-  if (!(in >> x >> c1 >> y >> c2 >> z) || c1 != ',' || c2 != ',') return false;
-  std::string rest;
-  if (in >> rest) return false;
-  const Vec3 v(x, y, z);
-  if (!v.allFinite() || v.norm() < 1e-9) return false;
+  Vec3 v = Vec3::Zero();
+  if (!parseVec3(text, &v) || v.norm() < 1e-9) return false;
   *up = v.normalized();
   return true;
 }
@@ -34,7 +29,7 @@ bool parseUp(const std::string& text, Vec3* up) {
 }  // namespace
 
 Status checkGravityConfig(const GravityConfig& config) {
-  Vec3 up;
+  Vec3 up = Vec3::UnitZ();
   if (config.up != "auto" && !parseUp(config.up, &up)) {
     return Status(StatusCode::kInvalidArgument, "config gravity.up = '" + config.up +
                                                     "' is neither 'auto' nor three numbers 'x,y,z' (e.g. 0,0,1)");

@@ -7,22 +7,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "planemap/common/geometry.hpp"
 #include "planemap/common/map_explain.hpp"
 #include "planemap/common/map_io.hpp"
 #include "planemap/compiler/config_yaml.hpp"
 
 namespace planemap::compiler {
 namespace {
-
-bool parsePoint(const std::string& text, Vec3* p) {
-  std::istringstream in(text);
-  char c1 = 0, c2 = 0;
-  double x, y, z;
-  std::string rest;
-  if (!(in >> x >> c1 >> y >> c2 >> z) || c1 != ',' || c2 != ',' || (in >> rest)) return false;
-  *p = Vec3(x, y, z);
-  return p->allFinite();
-}
 
 nlohmann::json vec3(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -31,8 +22,8 @@ nlohmann::json vec3(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Status explainCommand(const std::string& map_path, const std::string& from, const std::string& to, bool json,
                       std::string* output, bool* joined) {
   Vec3 a, b;
-  if (!parsePoint(from, &a)) return Status(StatusCode::kInvalidArgument, "--from '" + from + "' is not x,y,z");
-  if (!parsePoint(to, &b)) return Status(StatusCode::kInvalidArgument, "--to '" + to + "' is not x,y,z");
+  if (!parseVec3(from, &a)) return Status(StatusCode::kInvalidArgument, "--from '" + from + "' is not x,y,z");
+  if (!parseVec3(to, &b)) return Status(StatusCode::kInvalidArgument, "--to '" + to + "' is not x,y,z");
   Map map;
   Status s = readMap(map_path, &map);
   if (!s.ok()) return s;

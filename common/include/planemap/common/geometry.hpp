@@ -1,5 +1,7 @@
 #pragma once
 // Small geometry shared by the compiler, the runtime and the scene generator.
+#include <string>
+
 #include "planemap/common/types.hpp"
 
 namespace planemap {
@@ -32,5 +34,8 @@ double inclinationRad(const Vec3& normal);
 /// false (and the eta of the smallest gap in both) when no point is that close.
 bool switchGate(const Isometry3& a, const Isometry3& b, const Vec3& e0, const Vec3& e1, double max_gap_m, double* eta_lo,
                 double* eta_hi);
+
+/// Parses "x,y,z" (three finite numbers, commas, nothing after) into `out`.
+bool parseVec3(const std::string& text, Vec3* out);
 
 }  // namespace planemap
