@@ -15,15 +15,17 @@
 namespace planemap::testing {
 namespace {
 
-// Measured on these seeds on 2026-12-21 (docs/benchmarks.md): plane recall 74.7 %, precision
+// Measured on these seeds (docs/benchmarks.md): on 2026-12-21 plane recall 74.7 %, precision
 // 85.2 %, connection recall 48.6 %, 6 false joins, graph path 44.7 %, 127 of the 130 queries
-// with a graph path planned ok. A floor sits just under its figure; the planned share has more
+// with a graph path planned ok; with a flight's steps counted per height and scaled to the
+// scan's density, and stair lines reaching past a flight's polygon, 82.8 %, 87.5 %, 62.2 %, 5,
+// 53.6 %, 150 of 156. A floor sits just under its figure; the planned share has more
 // room, since an optimisation near its iteration limit may end either way on another machine.
-constexpr double kPlaneRecallFloor = 0.73;
-constexpr double kPlanePrecisionFloor = 0.83;
-constexpr double kConnectionRecallFloor = 0.47;
-constexpr int kFalseJoinsCeiling = 8;
-constexpr double kGraphPathFloor = 0.43;
+constexpr double kPlaneRecallFloor = 0.81;
+constexpr double kPlanePrecisionFloor = 0.85;
+constexpr double kConnectionRecallFloor = 0.60;
+constexpr int kFalseJoinsCeiling = 7;
+constexpr double kGraphPathFloor = 0.52;
 constexpr double kPlannedOfPathFloor = 0.93;
 
 TEST(Generalise, TwentyRandomBuildingsKeepTheirRates) {

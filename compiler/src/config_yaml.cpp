@@ -93,7 +93,8 @@ std::vector<Binding> bindings() {
   PM_REAL("stairs.tread_normal_deg", stairs.tread_normal_deg, 0.0, 45.0, "unsegmented points with normals this close to vertical may be tread points [deg]");
   PM_REAL("stairs.tread_height_tol_m", stairs.tread_height_tol_m, 0.005, 0.5, "points of one tread lie within this of their neighbours' height [m]");
   PM_INT("stairs.min_treads", stairs.min_treads, 2, 1000, "a stair flight has at least this many treads");
-  PM_INT("stairs.min_median_tread_points", stairs.min_median_tread_points, 1, 100000, "a flight chained from level patches of the unsegmented points has a median tread of at least this many points (noise on a slab and its underside forms patches of about a dozen, a riser apart)");
+  PM_INT("stairs.min_median_tread_points", stairs.min_median_tread_points, 1, 100000, "a flight chained from level patches of the unsegmented points has a median step (its patches at one height) of at least this many points (noise on a slab and its underside forms patches of about a dozen, a riser apart) ...");
+  PM_REAL("stairs.min_step_area_m2", stairs.min_step_area_m2, 0.0, 10.0, "... or, where the cloud is too sparse for that, of as many points as this area holds at the density its median point spacing implies (a 0.8 m wide flight's 0.22 m tread, partly seen) [m^2]");
   PM_REAL("stairs.min_flight_area_m2", stairs.min_flight_area_m2, 0.0, 1000.0, "a stair flight covers at least this much [m^2]");
   PM_REAL("stairs.min_fill_ratio", stairs.min_fill_ratio, 0.0, 1.0, "... and fills this fraction of its bounding rectangle");
   PM_REAL("layers.cell_spacings", layers.cell_spacings, 1.0, 100.0, "level layers (floors whose normals a sparse scan blurred with their slab's underside, found again in the clutter by height): columns this many median point spacings wide ...");
@@ -115,6 +116,7 @@ std::vector<Binding> bindings() {
   PM_REAL("connect.max_stair_turn_deg", connect.max_stair_turn_deg, 0.0, 180.0, "two stair planes connect directly only if their ascent directions agree within this (two pieces of one flight); flights at an angle meet through their landing [deg]");
   PM_REAL("connect.min_length_m", connect.min_length_m, 0.0, 100.0, "shorter connection lines are dropped [m]");
   PM_REAL("connect.max_point_distance_m", connect.max_point_distance_m, 0.01, 5.0, "a connection needs points of both planes this close to it [m]");
+  PM_REAL("connect.stair_reach_m", connect.stair_reach_m, 0.0, 2.0, "a stair's connection line may lie this far beyond its polygon (its plane runs through the middle of its risers; its top and foot lines lie at the floor's edge, where its points end up to a tread short), and its polygon is grown to take the line in [m]");
   PM_REAL("connect.seam_min_inclination_deg", connect.seam_min_inclination_deg, 0.0, 90.0, "two planes, neither a stair and one inclined at least this, that do not meet in a crease (neighbouring pieces of a curved ramp, a shallow ramp and its landing) ... [deg]");
   PM_REAL("connect.seam_height_tol_m", connect.seam_height_tol_m, 0.0, 1.0, "... join along the seam where their points meet, if their heights there differ by at most this on average [m]");
   PM_REAL("grid.resolution_m", grid.resolution_m, 0.01, 2.0, "grid cell size [m]");

@@ -7,21 +7,29 @@
 #include <cstdint>
 #include <unordered_map>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/convex_hull_2.h>
+#include <iterator>
+
+#include "planemap/common/geometry.hpp"
 #include "planemap/compiler/stages.hpp"
 #include "plane_fit.hpp"
 
 namespace planemap::compiler {
 namespace {
 
-/// Clips the 2D line p(t) = a + t*u against a convex CCW polygon; false if it misses.
-bool clipLine(const Vec2List& poly, const Vec2& a, const Vec2& u, double* t0, double* t1) {
+using CgalPoint = CGAL::Exact_predicates_inexact_constructions_kernel::Point_2;
+
+/// Clips the 2D line p(t) = a + t*u against a convex CCW polygon grown outward by `grow`
+/// (every edge pushed out by it); false if it misses.
+bool clipLine(const Vec2List& poly, const Vec2& a, const Vec2& u, double grow, double* t0, double* t1) {
   double lo = -1e300, hi = 1e300;
   const std::size_t n = poly.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2& p = poly[i];
     const Vec2 e = poly[(i + 1) % n] - p;
     const Vec2 inward(-e.y(), e.x());  // left of a CCW edge is inside
-    const double num = inward.dot(a - p), den = inward.dot(u);
+    const double num = inward.dot(a - p) + grow * inward.norm(), den = inward.dot(u);
     if (std::abs(den) < 1e-12) {
       if (num < 0) return false;
       continue;
@@ -163,8 +171,13 @@ bool creaseConnection(const PlaneGeometry& A, const PlaneGeometry& B, const Conn
   const Isometry3 ia = A.world_from_plane.inverse(), ib = B.world_from_plane.inverse();
   const Vec2 aa = (ia * x0).head<2>(), ua = (ia.linear() * u).head<2>();
   const Vec2 ab = (ib * x0).head<2>(), ub = (ib.linear() * u).head<2>();
+  // A flight's plane runs through the middle of its risers and its points end at its outermost
+  // tread, so its top and foot lines (at the floor's edge, half a tread out) may lie beyond its
+  // polygon by up to stair_reach_m.
+  const double grow_a = A.kind == PlaneKind::kStair ? config.stair_reach_m : 0.0;
+  const double grow_b = B.kind == PlaneKind::kStair ? config.stair_reach_m : 0.0;
   double a0, a1, b0, b1;
-  if (!clipLine(A.polygon, aa, ua, &a0, &a1) || !clipLine(B.polygon, ab, ub, &b0, &b1)) return false;
+  if (!clipLine(A.polygon, aa, ua, grow_a, &a0, &a1) || !clipLine(B.polygon, ab, ub, grow_b, &b0, &b1)) return false;
   double t0 = std::max(a0, b0), t1 = std::min(a1, b1);
   if (t1 - t0 < config.min_length_m) return false;
   double s0, s1, r0, r1;
@@ -179,6 +192,30 @@ bool creaseConnection(const PlaneGeometry& A, const PlaneGeometry& B, const Conn
 }
 
 }  // namespace
+
+void reachConnectionLines(const std::vector<Connection>& connections, std::vector<PlaneGeometry>* planes) {
+  for (const Connection& c : connections) {
+    for (const int k : {c.plane_a, c.plane_b}) {
+      PlaneGeometry& P = (*planes)[static_cast<std::size_t>(k)];
+      if (P.kind != PlaneKind::kStair) continue;
+      const Isometry3 plane_from_world = P.world_from_plane.inverse();
+      std::vector<CgalPoint> pts;
+      for (const Vec2& v : P.polygon) pts.emplace_back(v.x(), v.y());
+      bool outside = false;
+      for (const Vec3& e : {c.endpoint0, c.endpoint1}) {
+        const Vec2 q = (plane_from_world * e).head<2>();
+        outside = outside || !pointInPolygon(P.polygon, q);
+        pts.emplace_back(q.x(), q.y());
+      }
+      if (!outside) continue;
+      std::vector<CgalPoint> hull;
+      CGAL::convex_hull_2(pts.begin(), pts.end(), std::back_inserter(hull));  // counter-clockwise
+      if (hull.size() < 3) continue;
+      P.polygon.clear();
+      for (const CgalPoint& h : hull) P.polygon.emplace_back(h.x(), h.y());
+    }
+  }
+}
 
 std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, const ConnectConfig& config) {
   std::vector<Connection> out;

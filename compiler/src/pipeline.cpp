@@ -115,6 +115,7 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
   timer.start();
   Map map;
   map.connections = connectPlanes(geometry, config.connect);
+  reachConnectionLines(map.connections, &geometry);
   timer.finish("connect", std::to_string(map.connections.size()) + " connections");
 
   timer.start();

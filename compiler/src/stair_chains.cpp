@@ -48,6 +48,23 @@ std::size_t medianTreadPoints(const std::vector<Tread>& treads, const std::vecto
   return sizes[sizes.size() / 2];
 }
 
+/// The median number of points per step of the treads `slots`: treads whose heights lie within
+/// half the least riser of each other are one step (region growing and noise split a tread of a
+/// sparse scan into patches side by side).
+std::size_t medianStepPoints(const std::vector<Tread>& treads, const std::vector<int>& slots, double min_riser_m) {
+  std::vector<std::pair<double, std::size_t>> by_height;
+  for (int t : slots) by_height.emplace_back(treads[static_cast<std::size_t>(t)].z, treads[static_cast<std::size_t>(t)].indices.size());
+  std::sort(by_height.begin(), by_height.end());
+  std::vector<std::size_t> steps;
+  for (std::size_t k = 0; k < by_height.size(); ++k) {
+    if (k == 0 || by_height[k].first - by_height[k - 1].first > 0.5 * min_riser_m) steps.push_back(0);
+    steps.back() += by_height[k].second;
+  }
+  if (steps.empty()) return 0;
+  std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
+  return steps[steps.size() / 2];
+}
+
 /// The normal of the plane through the centres of a flight's treads: their heights against
 /// their positions along the ascent, one point per tread (the plane through the middle of every
 /// riser). The orthogonal fit of all the points reads the treads' horizontal spread as noise
@@ -142,6 +159,15 @@ std::vector<int> besideTheFlightDropped(const AnalysedCloud& cloud, const std::v
   return kept;
 }
 
+/// The points a flight's median step holds at least: min_median_tread_points, or on a sparse
+/// scan what min_step_area_m2 holds at the density the median nearest-neighbour spacing implies
+/// for points scattered at random (P(no neighbour within r) = exp(-density pi r^2) = 1/2; a
+/// scan on a regular pattern holds more, so the threshold errs low).
+double minStepPoints(const StairConfig& config, double spacing_m) {
+  const double density = std::log(2.0) / (M_PI * std::max(1e-6, spacing_m * spacing_m));
+  return std::min(static_cast<double>(config.min_median_tread_points), config.min_step_area_m2 * density);
+}
+
 /// levelPatches with the height tolerance `tol`; a patch up to twice a tread's depth is split
 /// again with half the tolerance while `splits` remain.
 void levelPatchesWithin(const AnalysedCloud& cloud, const std::vector<int>& points, const StairConfig& config,
@@ -204,7 +230,7 @@ void levelPatchesWithin(const AnalysedCloud& cloud, const std::vector<int>& poin
     // deep for a tread drop out). Its largest part stands, if the rest (10 or more points)
     // lies at least half that tolerance away on average, when it holds most (70 %) of the
     // patch and the patch is at most twice a tread deep (a tread and a fringe), or when it holds
-    // most of the parts a tread deep, at least min_median_tread_points, and the rest lies a
+    // most of the parts a tread deep, at least minStepPoints, and the rest lies a
     // whole tolerance away (a tread and the underside of a floor). (Two levels of similar size a
     // small step apart stay one patch, too deep to be a tread.)
     if (too_deep && splits > 0) {
@@ -222,7 +248,7 @@ void levelPatchesWithin(const AnalysedCloud& cloud, const std::vector<int>& poin
       for (int i : parts[main].indices) rest_z -= cloud.points[static_cast<std::size_t>(i)].z();
       const double apart = rest >= 10 ? std::abs(rest_z / static_cast<double>(rest) - parts[main].z) : 0.0;
       const bool with_fringe = depth <= 2.0 * max_depth_m && 10 * n_main >= 7 * p.indices.size() && apart >= 0.5 * tol;
-      const bool beside_a_floor = 10 * n_main >= 7 * in_parts && static_cast<int>(n_main) >= config.min_median_tread_points && apart >= tol;
+      const bool beside_a_floor = 10 * n_main >= 7 * in_parts && static_cast<double>(n_main) >= minStepPoints(config, spacing_m) && apart >= tol;
       if (with_fringe || beside_a_floor) patches->push_back(std::move(parts[main]));
       continue;
     }
@@ -241,8 +267,9 @@ std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<in
   return patches;
 }
 
-std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const StairConfig& config,
+std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const StairConfig& config, double spacing_m,
                                               const std::vector<Tread>& treads, std::vector<bool>* used_segment) {
+  const double min_step_points = minStepPoints(config, spacing_m);
   const double cell = config.max_tread_gap_m;
   std::unordered_map<std::int64_t, std::vector<int>> grid;  // cell -> tread slots
   for (std::size_t t = 0; t < treads.size(); ++t) {
@@ -299,8 +326,8 @@ std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const 
     fit(slots, slots.size(), &stair);
     if (distinct_heights(slots) < config.min_treads) continue;
     // Noise on a slab and its underside forms level patches of a dozen points a riser apart;
-    // a flight's treads hold many more.
-    if (static_cast<int>(medianTreadPoints(treads, slots)) < config.min_median_tread_points) continue;
+    // a flight's steps hold many more, or on a sparse scan what a step's area holds.
+    if (static_cast<double>(medianStepPoints(treads, slots, config.min_riser_m)) < min_step_points) continue;
     std::sort(stair.indices.begin(), stair.indices.end());
     detail::fitPlane(cloud, &stair);
     stair.kind = PlaneKind::kStair;

@@ -29,8 +29,9 @@ std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<in
 /// Flights as chains of treads: treads within max_tread_gap_m of each other horizontally whose
 /// heights differ by a riser join one chain; a chain of at least min_treads distinct heights
 /// whose points fit an inclined plane like a sawtooth is a flight, its inclination fitted
-/// through the treads' centres. The segments of the treads used are marked.
-std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const StairConfig& config,
+/// through the treads' centres. Its median step holds min_median_tread_points, or what
+/// min_step_area_m2 holds at `spacing_m` if fewer. The segments of the treads used are marked.
+std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const StairConfig& config, double spacing_m,
                                               const std::vector<Tread>& treads, std::vector<bool>* used_segment);
 
 }  // namespace planemap::compiler::detail

@@ -339,7 +339,7 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
     std::vector<Tread> patches = detail::levelPatches(cloud, pool, config, spacing, max_depth);
     for (Tread& t : patches) treads.push_back(std::move(t));
   }
-  std::vector<PlaneCandidate> stairs = detail::flightsFromTreads(cloud, config, treads, &remove_traversable);
+  std::vector<PlaneCandidate> stairs = detail::flightsFromTreads(cloud, config, spacing, treads, &remove_traversable);
   // The width of a chained flight is that of its treads; what it takes later beside them (the
   // edges of the slabs it meets, beyond its handrails) goes back to the clutter at the end.
   std::vector<FlightBox> widths;

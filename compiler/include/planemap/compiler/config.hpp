@@ -73,7 +73,8 @@ struct StairConfig {
   double tread_normal_deg = 40.0;     ///< unsegmented points with normals this close to vertical may be tread points [deg]
   double tread_height_tol_m = 0.04;   ///< points of one tread lie within this of their neighbours' height [m]
   int min_treads = 3;                 ///< a flight has at least this many treads
-  int min_median_tread_points = 30;   ///< ... and a flight chained from level patches a median tread of at least this many points
+  int min_median_tread_points = 30;   ///< ... and a flight chained from level patches a median step of at least this many points ...
+  double min_step_area_m2 = 0.15;     ///< ... or, on a scan too sparse for that, of as many as this area holds at the density its median point spacing implies [m^2]
   double min_flight_area_m2 = 1.0;    ///< a flight covers at least this much [m^2]
   double min_fill_ratio = 0.6;        ///< ... and fills this fraction of its bounding rectangle
 };
@@ -114,6 +115,7 @@ struct ConnectConfig {
   double min_length_m = 0.4;          ///< shorter connection lines are dropped [m]
   double max_stair_turn_deg = 30.0;   ///< two stair planes connect only if their ascents agree this well (pieces of one flight) [deg]
   double max_point_distance_m = 0.35; ///< a connection needs points of both planes this close to it [m]
+  double stair_reach_m = 0.35;        ///< a stair's line may lie this far beyond its polygon (its plane runs through its risers' middles; its top and foot lines lie at the floor's edge, where its points end up to a tread short) [m]
   double seam_min_inclination_deg = 3.0; ///< two planes, one inclined at least this, that do not meet in a crease ...
   double seam_height_tol_m = 0.1;     ///< ... join along the seam where their points meet if their heights there agree this well [m]
 };

@@ -77,6 +77,11 @@ Status computeBoundaries(const AnalysedCloud& cloud, const std::vector<PlaneCand
 /// Connection lines from pairwise intersections of the planes' polygons.
 std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, const ConnectConfig& config);
 
+/// A stair's polygon grown (convex hull) to take in its connection lines where they lie beyond
+/// it (its top and foot lines, up to ConnectConfig::stair_reach_m out), so that its grid holds
+/// them.
+void reachConnectionLines(const std::vector<Connection>& connections, std::vector<PlaneGeometry>* planes);
+
 /// Drops the ceilings among the level planes: those whose obstacle points within the contact
 /// band (contact_min_m to contact_max_m off the plane, over its footprint) lie below it, at
 /// least min_contact_points and below_ratio times as many as above. They become clutter, and
