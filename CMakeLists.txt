@@ -12,6 +12,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(BUILD_TESTING "Build the tests" ON)
 option(PLANEMAP_BUILD_COMPILER "Build planemapc (needs PCL, CGAL, OpenCV)" ON)
 option(PLANEMAP_BUILD_RUNTIME "Build the runtime planner (needs Ipopt)" ON)
+option(PLANEMAP_BUILD_PYTHON "Build the Python bindings (import planemap; needs pybind11, runtime/python)" ON)
 option(PLANEMAP_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)

@@ -44,3 +44,8 @@ if(TARGET CLI11::CLI11)
 endif()
 planemap_set_warnings(planemap-plan)
 install(TARGETS planemap-plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The Python bindings (import planemap): a module of their own beside the library.
+if(PLANEMAP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

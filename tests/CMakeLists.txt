@@ -113,3 +113,31 @@ if(TARGET planemap_runtime)
     set_tests_properties(report_in_headless_chromium PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
   endif()
 endif()
+
+# The Python bindings (runtime/python), with pytest: the API against the programs, every named
+# query against planemap-plan, and the installed package.
+if(TARGET planemap_python)
+  set(planemap_pytest_env
+    "PYTHONPATH=${PLANEMAP_PYTHON_BUILD_DIR}"
+    "PYTHONDONTWRITEBYTECODE=1"
+    "PLANEMAP_PLAN=$<TARGET_FILE:planemap-plan>"
+    "PLANEMAP_SCENES=$<TARGET_FILE:planemap-scenes>"
+    "PLANEMAP_BUILD_DIR=${PROJECT_BINARY_DIR}"
+    "PLANEMAP_PYTHON_INSTALL_DIR=${PLANEMAP_PYTHON_INSTALL_DIR}")
+  if(TARGET planemapc)
+    list(APPEND planemap_pytest_env "PLANEMAPC=$<TARGET_FILE:planemapc>")
+  endif()
+  foreach(suite api matches_cpp install)
+    add_test(NAME python_${suite}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     "${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py")
+    set_tests_properties(python_${suite} PROPERTIES ENVIRONMENT "${planemap_pytest_env}" TIMEOUT 900)
+  endforeach()
+  # The example of docs/python.md runs as written (it needs the compiler, h5py and matplotlib).
+  if(TARGET planemap_compiler)
+    add_test(NAME python_example
+             COMMAND ${Python_EXECUTABLE} "${PROJECT_SOURCE_DIR}/docs/python_example.py"
+                     "${CMAKE_CURRENT_BINARY_DIR}/python_example" --scenes $<TARGET_FILE:planemap-scenes>)
+    set_tests_properties(python_example PROPERTIES ENVIRONMENT "${planemap_pytest_env}" TIMEOUT 600)
+  endif()
+endif()
