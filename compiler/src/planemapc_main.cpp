@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -11,13 +12,14 @@
 
 #include "planemap/common/map_io.hpp"
 #include "planemap/common/map_layout.hpp"
+#include "planemap/common/parameter_hint.hpp"
 #include "planemap/compiler/config_yaml.hpp"
 #include "planemap/compiler/pipeline.hpp"
 #include "planemap/compiler/render.hpp"
 #include "planemap/compiler/report_html.hpp"
 #include "planemap/compiler/cloud_io.hpp"
 #include "file_output.hpp"
-#include "planemap/version.hpp"
+#include "planemap/common/version_text.hpp"
 #include "planemapc_explain.hpp"
 #include "planemap/common/guarded_main.hpp"
 
@@ -44,6 +46,29 @@ double safeAreaM2(const planemap::Plane& p) {
 }
 
 nlohmann::json vec3(const planemap::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+/// A config error with the parameter to change and a value to try (the default of the key it
+/// names, or the nearest key to an unknown one).
+std::string withConfigHint(const std::string& message) {
+  std::vector<planemap::ParameterDefault> params;
+  for (const pc::ParameterInfo& p : pc::compilerParameters()) params.push_back({p.key, p.default_value});
+  return message + planemap::parameterHint(message, params, "--set", "'planemapc config'");
+}
+
+/// A compile failure a parameter can fix, with that parameter and a value to try.
+std::string withCompileHint(const std::string& message, const pc::CompilerConfig& config) {
+  auto starts = [&](const char* prefix) { return message.rfind(prefix, 0) == 0; };
+  if (starts("no traversable surface found"))
+    return message + "; for smaller planes try --set classify.min_plane_area_m2=" + fmtNum(config.classify.min_plane_area_m2 / 4) +
+           ", for a tilted scan --up x,y,z";
+  if (starts("preanalyse: fewer than"))
+    return message + "; for a small or sparse cloud try --set preanalyse.voxel_size_m=" + fmtNum(config.preanalyse.voxel_size_m / 2);
+  if (starts("rasterise:") && message.find("grid.resolution_m") != std::string::npos)
+    return message + ", e.g. --set grid.resolution_m=" + fmtNum(config.grid.resolution_m * 2);
+  if (starts("no traversable surface left after dropping ceilings"))
+    return message + "; if floors were taken for ceilings try --set ceilings.below_ratio=" + fmtNum(config.ceilings.below_ratio * 3);
+  return message;
+}
 
 /// The defaults, then the YAML file if given, then each --set in order.
 Status loadConfig(const std::string& config_file, const std::vector<std::string>& sets, pc::CompilerConfig* config) {
@@ -75,7 +100,7 @@ int runBuild(const std::vector<std::string>& inputs, const std::string& output, 
   }
   pc::CompilerConfig config;
   const Status config_status = loadConfig(config_file, sets, &config);
-  if (!config_status.ok()) return fail(config_status.message());
+  if (!config_status.ok()) return fail(withConfigHint(config_status.message()));
   if (verbose) std::printf("config:\n%s", pc::configToYaml(config).c_str());
   const bool tty = ::isatty(STDOUT_FILENO);
   auto on_stage = [&](const pc::StageReport& r) {
@@ -86,7 +111,7 @@ int runBuild(const std::vector<std::string>& inputs, const std::string& output, 
   planemap::Map map;
   pc::CompileReport report;
   Status s = pc::compileFiles(inputs, config, &map, &report, on_stage);
-  if (!s.ok()) return fail(s.message());
+  if (!s.ok()) return fail(withCompileHint(s.message(), config));
   s = planemap::writeMap(map, output);
   if (!s.ok()) return fail(s.message());
   if (!stats_path.empty()) {
@@ -180,7 +205,8 @@ int runInspect(const std::string& path, bool json) {
 static int run(int argc, char** argv) {
   CLI::App app{"planemapc: compile building point clouds into plane-graph maps (.pmap)", "planemapc"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+  const std::string version = planemap::versionText("planemapc", true, true);
+  app.set_version_flag("--version", version);
 
   std::vector<std::string> inputs, sets;
   std::string output, config_file, map_path;
@@ -196,12 +222,12 @@ static int run(int argc, char** argv) {
   build->add_flag("-q,--quiet", quiet, "print nothing on success");
   std::string stats_path;
   build->add_option("--stats", stats_path, "also write the per-stage timings and counts as JSON (for planemapc report)");
-  build->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+  build->set_version_flag("--version", version);
 
   CLI::App* inspect = app.add_subcommand("inspect", "summarise a map (planes, connections, graph, bytes)");
   inspect->add_option("map", map_path, "map file")->required();
   inspect->add_flag("--json", json, "print JSON");
-  inspect->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+  inspect->set_version_flag("--version", version);
 
   std::string explain_from, explain_to;
   CLI::App* explain = app.add_subcommand("explain", "why two places are not joined: the nearest pair of planes on the way "
@@ -211,19 +237,19 @@ static int run(int argc, char** argv) {
   explain->add_option("--from", explain_from, "a point x,y,z on the map")->required();
   explain->add_option("--to", explain_to, "another point x,y,z")->required();
   explain->add_flag("--json", json, "print JSON");
-  explain->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+  explain->set_version_flag("--version", version);
 
   CLI::App* validate = app.add_subcommand("validate", "check a map file; exit 0 if it is good");
   validate->add_option("map", map_path, "map file")->required();
-  validate->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+  validate->set_version_flag("--version", version);
 
   std::string render_dir, trajectory_path;
   CLI::App* render = app.add_subcommand(
       "render", "pictures (per-plane states and ESDF, 3D overview, speed plot) and PLY exports of a map");
   render->add_option("map", map_path, "map file")->required();
   render->add_option("--trajectory", trajectory_path, "a trajectory from planemap-plan -o (.csv or .json)");
-  render->add_option("-o,--output-dir", render_dir, "folder for the pictures (must exist)")->required();
-  render->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+  render->add_option("-o,--output-dir", render_dir, "folder for the pictures (created if missing)")->required();
+  render->set_version_flag("--version", version);
 
   bool markdown = false;
   std::string report_out, cloud_path, report_stats, report_traj;
@@ -233,13 +259,13 @@ static int run(int argc, char** argv) {
   report->add_option("--cloud", cloud_path, "an input cloud to show a sample of (.pcd .ply .xyz)");
   report->add_option("--stats", report_stats, "per-stage timings from planemapc build --stats");
   report->add_option("-o,--output", report_out, "the HTML file to write")->required();
-  report->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+  report->set_version_flag("--version", version);
 
   CLI::App* config_cmd = app.add_subcommand("config", "print the default config as YAML (a template for --config)");
   config_cmd->add_option("--config", config_file, "print this config file merged over the defaults instead");
   config_cmd->add_option("--set", sets, "override one parameter: key=value (repeatable)");
   config_cmd->add_flag("--markdown", markdown, "print the parameter table of docs/parameters.md");
-  config_cmd->set_version_flag("--version", std::string("planemapc ") + PLANEMAP_VERSION_STRING);
+  config_cmd->set_version_flag("--version", version);
 
   try {
     app.parse(argc, argv);
@@ -258,7 +284,7 @@ static int run(int argc, char** argv) {
     }
     pc::CompilerConfig config;
     const Status config_status = loadConfig(config_file, sets, &config);
-    if (!config_status.ok()) return fail(config_status.message());
+    if (!config_status.ok()) return fail(withConfigHint(config_status.message()));
     std::printf("%s", pc::configToYaml(config).c_str());
     return 0;
   }
@@ -271,6 +297,9 @@ static int run(int argc, char** argv) {
       s = pc::readTrajectoryFile(trajectory_path, map, &trajectory);
       if (!s.ok()) return fail(s.message());
     }
+    std::error_code ec;
+    std::filesystem::create_directories(render_dir, ec);
+    if (ec) return fail("cannot create the output folder '" + render_dir + "': " + ec.message());
     std::vector<std::string> written;
     s = pc::renderAll(map, trajectory_path.empty() ? nullptr : &trajectory, render_dir, pc::RenderConfig{}, &written);
     if (!s.ok()) return fail(s.message());

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "planemap/version.hpp"
+#include "planemap/common/version_text.hpp"
 #include "random_building.hpp"
 #include "scene.hpp"
 #include "planemap/common/guarded_main.hpp"
@@ -115,7 +115,7 @@ static int run(int argc, char** argv) {
     return fail(e.what() + std::string(" (see --help)"));
   }
   if (version) {
-    std::printf("planemap-scenes %s\n", PLANEMAP_VERSION_STRING);
+    std::printf("%s\n", planemap::versionText("planemap-scenes", false, false).c_str());
     return 0;
   }
   if (list) {

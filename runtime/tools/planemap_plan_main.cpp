@@ -10,9 +10,12 @@
 #include <sstream>
 
 #include "planemap/common/map_io.hpp"
+#include "planemap/common/parameter_hint.hpp"
+#include "planemap/runtime/esdf_lookup.hpp"
+#include "planemap/runtime/locate.hpp"
 #include "planemap/runtime/planner.hpp"
 #include "planemap/runtime/speed_limit.hpp"
-#include "planemap/version.hpp"
+#include "planemap/common/version_text.hpp"
 #include "planner_config_yaml.hpp"
 #include "planemap/common/guarded_main.hpp"
 
@@ -107,11 +110,74 @@ Status writeTrajectory(const rt::PlanResult& plan, const planemap::Map& map, con
   return Status::Ok();
 }
 
+/// A config error with the parameter to change and a value to try.
+std::string withConfigHint(const std::string& message) {
+  std::vector<planemap::ParameterDefault> params;
+  for (const rt::PlannerParameter& p : rt::plannerParameters()) params.push_back({p.key, p.default_value});
+  return message + planemap::parameterHint(message, params, "--set", "--print-config");
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// For a failed plan that a parameter can fix: that parameter and a value to try ("" if none).
+std::string planHint(const rt::PlanResult& r, const rt::Query& q, const planemap::Map& map, const rt::PlannerConfig& c,
+                     double deadline_ms) {
+  switch (r.status) {
+    case rt::PlanStatus::kTimedOut:
+      return deadline_ms > 0 ? "try --deadline-ms " + num(deadline_ms * 4) : "";
+    case rt::PlanStatus::kStartOutsideMap:
+    case rt::PlanStatus::kGoalOutsideMap: {
+      // A pose above or below a plane's area, beyond the tolerance: the tolerance that finds it.
+      const rt::Pose& pose = r.status == rt::PlanStatus::kStartOutsideMap ? q.start : q.goal;
+      for (double factor = 2; factor <= 16; factor *= 2) {
+        rt::Location at;
+        rt::LocateConfig wider = c.locate;
+        wider.above_tolerance_m *= factor;
+        if (rt::locate(map, pose.position, wider, &at))
+          return "it floats above plane " + std::to_string(at.plane) + "; try --set locate.above_tolerance_m=" + num(wider.above_tolerance_m);
+        wider = c.locate;
+        wider.below_tolerance_m *= factor;
+        if (rt::locate(map, pose.position, wider, &at))
+          return "it lies below plane " + std::to_string(at.plane) + "; try --set locate.below_tolerance_m=" + num(wider.below_tolerance_m);
+      }
+      return "";
+    }
+    case rt::PlanStatus::kStartOccupied:
+    case rt::PlanStatus::kGoalOccupied: {
+      // Only a pose outside the obstacles, closer than the accepted clearance, can be let in.
+      const bool start = r.status == rt::PlanStatus::kStartOccupied;
+      rt::Location at;
+      if (!rt::locate(map, (start ? q.start : q.goal).position, c.locate, &at)) return "";
+      const double clearance = rt::esdfBilinear(map.planes[static_cast<std::size_t>(at.plane)].grid, at.plane_xy);
+      const double fraction = std::floor(100.0 * clearance / c.robot.safety_distance_m) / 100.0;
+      if (fraction <= 0.0) return "";
+      char at_m[32];
+      std::snprintf(at_m, sizeof(at_m), "%.3f", clearance);
+      return std::string("the ") + (start ? "start" : "goal") + " is " + at_m +
+             " m from an obstacle; to accept it try --set robot.endpoint_clearance_fraction=" + num(fraction);
+    }
+    case rt::PlanStatus::kProblemTooLarge:
+      return "try --set optimizer.max_segments=" + std::to_string(c.optimizer.max_segments * 4) +
+             " or a longer optimizer.segment_length_m=" + num(c.optimizer.segment_length_m * 2);
+    case rt::PlanStatus::kOptimizationFailed:
+      return "through a narrow passage try --set optimizer.clearance_margin_m=0; otherwise optimizer.max_iterations=" +
+             std::to_string(c.optimizer.max_iterations * 2);
+    case rt::PlanStatus::kConstraintViolated:
+      return "try --set optimizer.constraint_margin=" + num(std::min(0.5, c.optimizer.constraint_margin * 2));
+    default:
+      return "";
+  }
+}
+
 }  // namespace
 
 static int run(int argc, char** argv) {
   CLI::App app{"planemap-plan: plan a trajectory on a plane-graph map (.pmap)", "planemap-plan"};
-  app.set_version_flag("--version", std::string("planemap-plan ") + PLANEMAP_VERSION_STRING);
+  app.set_version_flag("--version", planemap::versionText("planemap-plan", true, false));
   std::string map_path, start_text, goal_text, config_file, output;
   std::vector<std::string> sets;
   double start_v = 0.0, start_omega = 0.0, rate_hz = 20.0, deadline_ms = 0.0;
@@ -146,11 +212,11 @@ static int run(int argc, char** argv) {
     std::stringstream ss;
     ss << in.rdbuf();
     const Status s = rt::applyPlannerYaml(ss.str(), config_file, &config);
-    if (!s.ok()) return fail(s.message());
+    if (!s.ok()) return fail(withConfigHint(s.message()));
   }
   for (const std::string& a : sets) {
     const Status s = rt::applyPlannerOverride(a, &config);
-    if (!s.ok()) return fail(s.message());
+    if (!s.ok()) return fail(withConfigHint(s.message()));
   }
   if (markdown) {
     std::fputs(rt::plannerParametersMarkdown().c_str(), stdout);
@@ -178,6 +244,7 @@ static int run(int argc, char** argv) {
   const rt::Planner planner(map, config);
   const rt::PlanResult r = planner.plan(query);
   const bool ok = r.status == rt::PlanStatus::kOk;
+  const std::string hint = ok ? "" : planHint(r, query, map, config, deadline_ms);
   if (json) {
     nlohmann::json j = {{"status", rt::toString(r.status)},
                         {"message", r.message},
@@ -197,9 +264,11 @@ static int run(int argc, char** argv) {
                         {"kkt_condensed_factorizations", r.kkt.condensed_factorizations},
                         {"kkt_fallback_factorizations", r.kkt.fallback_factorizations},
                         {"kkt_max_relative_residual", r.kkt.max_relative_residual}};
+    if (!hint.empty()) j["hint"] = hint;
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("status: %s (%s)\n", rt::toString(r.status), r.message.c_str());
+    if (!hint.empty()) std::printf("hint: %s\n", hint.c_str());
     std::printf("timings: locate %.3f ms, search %.3f ms, optimise %.1f ms\n", r.timings.locate_ms, r.timings.search_ms,
                 r.timings.optimize_ms);
     if (r.segments > 0)

@@ -36,6 +36,7 @@ err=$("$planemapc" render "$dir/p.pmap" --trajectory "$dir/bad.csv" -o "$dir/pic
 check "a trajectory on a plane the map lacks: exit 1, one line naming it, no pictures" '[ $rc -ne 0 ] && [ $(printf "%s\n" "$err" | wc -l) -eq 1 ] && printf "%s" "$err" | grep -q "plane 42" && [ -z "$(ls "$dir/pics2")" ]'
 check "--help" '"$plan" --help | grep -qi usage'
 check "--version" '"$plan" --version | grep -q "^planemap-plan [0-9]"'
+check "--version names the map format read" '"$plan" --version | grep -q "^map format: reads 1\.x (this build knows up to 1\.[0-9]*)$"'
 check "docs/parameters-runtime.md has the table --markdown prints" '"$plan" --markdown > "$dir/table.md" && grep -qxFf "$dir/table.md" "$docs/parameters-runtime.md" && [ $(grep -cxFf "$dir/table.md" "$docs/parameters-runtime.md") -eq $(wc -l < "$dir/table.md") ]'
 check "--print-config is YAML of every section" '"$plan" --print-config | grep -q "^optimizer:" && "$plan" --print-config | grep -q "^robot:"'
 
@@ -54,7 +55,7 @@ head -c 3000 "$dir/p.pmap" > "$dir/cut.pmap"
 expect_error "truncated map" 1 "cut.pmap" "$dir/cut.pmap" "${Q[@]}"
 expect_error "pose with three numbers" 1 "x,y,z,yaw" "$dir/p.pmap" --start 1,2,3 --goal 14,4,1.6,0
 expect_error "pose with a word" 1 "is not a number" "$dir/p.pmap" --start 1,2,zero,0 --goal 14,4,1.6,0
-expect_error "bad --set" 1 "robot.v_max_mps" "$dir/p.pmap" "${Q[@]}" --set robot.v_max_mps=-3
+expect_error "bad --set, with its default to try" 1 "robot.v_max_mps.*try --set robot.v_max_mps=1 (the default)" "$dir/p.pmap" "${Q[@]}" --set robot.v_max_mps=-3
 expect_error "unknown --set key" 1 "unknown config key" "$dir/p.pmap" "${Q[@]}" --set robot.wings=2
 expect_error "start off every plane" 2 "start_outside_map" "$dir/p.pmap" --start 500,500,0,0 --goal 14,4,1.6,0
 expect_error "NaN start" 2 "invalid_input" "$dir/p.pmap" --start nan,10,0,0 --goal 14,4,1.6,0
@@ -62,5 +63,17 @@ expect_error "absurd sampling rate" 1 "rate" "$dir/p.pmap" "${Q[@]}" --rate 1e12
 expect_error "start at 50 m/s" 2 "robot.v_max_mps" "$dir/p.pmap" "${Q[@]}" --start-v 50
 expect_error "start in the divider wall" 2 "start_occupied" "$dir/p.pmap" --start 15,1,0,0 --goal 14,4,1.6,0
 expect_error "deadline too short" 2 "timed_out" "$dir/p.pmap" "${Q[@]}" --deadline-ms 5
+expect_error "misspelt --set key: the key meant" 1 "did you mean 'robot.v_max_mps'" "$dir/p.pmap" "${Q[@]}" --set robot.v_max_mp=2
+hint=$("$plan" "$dir/p.pmap" --start 15,1,0,0 --goal 14,4,1.6,0 | grep "^hint:")
+check "start in the wall: no hint (no parameter lets it in)" '[ -z "$hint" ]'
+hint=$("$plan" "$dir/p.pmap" --start 15.35,10,0,0 --goal 14,4,1.6,1.5708 | sed -n "s/^hint: .*try --set //p")
+check "start 0.19 m from the wall: the hint names robot.endpoint_clearance_fraction ($hint)" 'printf "%s" "$hint" | grep -q "^robot.endpoint_clearance_fraction=0\.[0-9]*$"'
+check "... and with it the plan is ok" '"$plan" "$dir/p.pmap" --start 15.35,10,0,0 --goal 14,4,1.6,1.5708 --set "$hint" | grep -q "^status: ok"'
+hint=$("$plan" "$dir/p.pmap" --start 27,10,0.9,3.14159 --goal 14,4,1.6,1.5708 | sed -n "s/^hint: .*try --set //p")
+check "start 0.9 m above the floor: the hint names locate.above_tolerance_m ($hint)" 'printf "%s" "$hint" | grep -q "^locate.above_tolerance_m=1$"'
+check "... and with it the plan is ok" '"$plan" "$dir/p.pmap" --start 27,10,0.9,3.14159 --goal 14,4,1.6,1.5708 --set "$hint" | grep -q "^status: ok"'
+check "start off every plane: no hint" '! "$plan" "$dir/p.pmap" --start 500,500,0,0 --goal 14,4,1.6,0 | grep -q "^hint:"'
+hint=$("$plan" "$dir/p.pmap" "${Q[@]}" --deadline-ms 5 --json)
+check "timed out: --json carries the hint" 'printf "%s" "$hint" | grep -q "\"hint\":\"try --deadline-ms 20\""'
 
 [ $fails -eq 0 ] && echo "all planemap-plan CLI checks passed" || { echo "$fails planemap-plan CLI checks failed"; exit 1; }

@@ -25,6 +25,11 @@ for sub in build inspect validate render config explain; do
   check "$sub --version" '"$bin" $sub --version | grep -q "^planemapc [0-9]"'
 done
 check "--version" '"$bin" --version | grep -q "^planemapc [0-9]"'
+check "--version names the map format read and written" '"$bin" --version | grep -q "^map format: reads 1\.x (this build knows up to 1\.[0-9]*), writes 1\.[0-9]*$"'
+check "render -o creates a missing folder" '"$bin" render "$dir/p.pmap" -o "$dir/new/pics" >/dev/null && [ -s "$dir/new/pics/plane_00_states.png" ]'
+touch "$dir/afile"
+err=$("$bin" render "$dir/p.pmap" -o "$dir/afile/pics" 2>&1 >/dev/null); rc=$?
+check "render -o under a file: one line naming the folder" '[ $rc -ne 0 ] && [ $(printf "%s\n" "$err" | wc -l) -eq 1 ] && printf "%s" "$err" | grep -q "cannot create the output folder .*afile/pics"'
 
 expect_error() {  # name, expected text, args...
   local name="$1" text="$2"; shift 2
@@ -45,11 +50,11 @@ expect_error "truncated PCD" "truncated" build "$dir/trunc.pcd" -o "$dir/out.pma
 printf 'nan nan nan\nnan nan nan\n' > "$dir/nan.xyz"
 expect_error "all points NaN" "NaN" build "$dir/nan.xyz" -o "$dir/out.pmap"
 awk 'BEGIN { for (i = 0; i < 60; i++) for (j = 0; j < 40; j++) printf "%.3f 0 %.3f\n", i * 0.05, j * 0.05 }' > "$dir/wall.xyz"
-expect_error "no traversable surface" "no traversable surface" build "$dir/wall.xyz" -o "$dir/out.pmap"
-expect_error "bad config value" "grid.resolution_m" build "$dir/platform.pcd" -o "$dir/out.pmap" --set grid.resolution_m=-2
+expect_error "no traversable surface, with the parameter to try" "no traversable surface.*try --set classify.min_plane_area_m2=0.25" build "$dir/wall.xyz" -o "$dir/out.pmap"
+expect_error "bad config value, with its default to try" "grid.resolution_m = -2 is outside.*try --set grid.resolution_m=0.1 (the default)" build "$dir/platform.pcd" -o "$dir/out.pmap" --set grid.resolution_m=-2
 printf 'grid:\n  resolution_mm: 2\n' > "$dir/bad.yaml"
-expect_error "bad config file" "grid.resolution_mm" build "$dir/platform.pcd" -o "$dir/out.pmap" --config "$dir/bad.yaml"
-expect_error "malformed --up" "gravity.up" build "$dir/platform.pcd" -o "$dir/out.pmap" --up 0,0
+expect_error "bad config file, with the key meant" "grid.resolution_mm.*did you mean 'grid.resolution_m'" build "$dir/platform.pcd" -o "$dir/out.pmap" --config "$dir/bad.yaml"
+expect_error "malformed --up" "gravity.up.*try --set gravity.up=auto" build "$dir/platform.pcd" -o "$dir/out.pmap" --up 0,0
 expect_error "implausible --up" "60 deg" build "$dir/platform.pcd" -o "$dir/out.pmap" --up 1,0,0
 "$bin" build "$dir/platform.pcd" -o "$dir/u.pmap" --up 0,0,1 > "$dir/up.log"
 check "--up is used and said" 'grep -q "^level .*(given)" "$dir/up.log"'
