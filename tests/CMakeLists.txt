@@ -115,7 +115,8 @@ if(TARGET planemap_runtime)
 endif()
 
 # The Python bindings (runtime/python), with pytest: the API against the programs, every named
-# query against planemap-plan, and the installed package.
+# query against planemap-plan, and the installed package. Each suite has its own --basetemp
+# (pytest empties it first), so that ctest -j runs them side by side safely.
 if(TARGET planemap_python)
   set(planemap_pytest_env
     "PYTHONPATH=${PLANEMAP_PYTHON_BUILD_DIR}"
@@ -130,6 +131,7 @@ if(TARGET planemap_python)
   foreach(suite api matches_cpp install)
     add_test(NAME python_${suite}
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest_${suite}"
                      "${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py")
     set_tests_properties(python_${suite} PROPERTIES ENVIRONMENT "${planemap_pytest_env}" TIMEOUT 900)
   endforeach()

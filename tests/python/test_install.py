@@ -37,6 +37,7 @@ def test_installed_package_imports_and_plans(tmp_path, compiled_scene):
     # The installed module finds the installed libraries, not the build tree's.
     module = next((site / "planemap").glob("_planemap*.so"))
     ldd = subprocess.run(["ldd", str(module)], capture_output=True, text=True).stdout
-    for line in ldd.splitlines():
-        if "libplanemap" in line:
-            assert str(prefix) in line and build not in line, line
+    found = [line.split("=>")[1].split("(")[0].strip() for line in ldd.splitlines() if "libplanemap" in line]
+    assert found, ldd
+    for lib in found:
+        assert os.path.realpath(lib).startswith(os.path.realpath(prefix) + os.sep), lib
