@@ -81,8 +81,11 @@ struct PyTrajectory {
 };
 
 struct PyPlanResult {
+  std::shared_ptr<const rt::PlanResult> full;  ///< for replan (its warm start and trajectory)
+  rt::Pose goal;                               ///< the query's, for replan
   rt::PlanStatus status = rt::PlanStatus::kInvalidInput;
   std::string message;
+  bool warm_started = false;
   PyTrajectory trajectory;
   std::vector<int> planes;
   planemap::Vec3List search_path;
@@ -107,16 +110,21 @@ class PyPlanner {
     planner_ = std::make_unique<rt::Planner>(*map_, config);
   }
 
-  PyPlanResult plan(const rt::Query& q) const {
-    rt::PlanResult r;
+  /// plan(q), or replan(q, *previous) when `previous` is given; the GIL released meanwhile.
+  PyPlanResult plan(const rt::Query& q, const PyPlanResult* previous = nullptr) const {
+    auto full = std::make_shared<rt::PlanResult>();
     {
       py::gil_scoped_release release;
-      r = planner_->plan(q);
+      *full = previous ? planner_->replan(q, *previous->full) : planner_->plan(q);
     }
+    const rt::PlanResult& r = *full;
     PyPlanResult out;
+    out.full = full;
+    out.goal = q.goal;
     out.status = r.status;
     out.message = r.message;
-    out.trajectory.traj = std::make_shared<const rt::Trajectory>(std::move(r.trajectory));
+    out.warm_started = r.warm_started;
+    out.trajectory.traj = std::shared_ptr<const rt::Trajectory>(full, &full->trajectory);
     out.planes = r.planes;
     out.search_path = r.search.path;
     out.search_length_m = r.search.cost_m;
@@ -149,6 +157,14 @@ rt::Pose poseFrom(const std::vector<double>& v, const char* what) {
   p.position = planemap::Vec3(v[0], v[1], v[2]);
   p.yaw_rad = v[3];
   return p;
+}
+
+/// deadline_ms from now; 0 (or infinity) for none.
+void setDeadline(double deadline_ms, rt::Query* q) {
+  if (std::isnan(deadline_ms) || deadline_ms < 0) raiseInput("deadline_ms must be 0 (none) or a positive number of milliseconds");
+  if (deadline_ms > 0 && std::isfinite(deadline_ms)) {
+    q->deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<long long>(deadline_ms * 1000.0));
+  }
 }
 
 py::dict stateDict(const rt::State& s) {
@@ -533,6 +549,7 @@ PYBIND11_MODULE(_planemap, m) {
                              "goal_occupied, no_valid_path, timed_out, optimization_failed, constraint_violated, ...")
       .def_property_readonly("ok", [](const PyPlanResult& r) { return r.status == rt::PlanStatus::kOk; })
       .def_readonly("message", &PyPlanResult::message)
+      .def_readonly("warm_started", &PyPlanResult::warm_started, "Planner.replan started from the previous solution")
       .def_readonly("trajectory", &PyPlanResult::trajectory)
       .def_readonly("planes", &PyPlanResult::planes, "plane sequence, start plane first")
       .def_property_readonly("search_path",
@@ -577,12 +594,20 @@ PYBIND11_MODULE(_planemap, m) {
              q.goal = poseFrom(goal, "goal");
              q.start_v_mps = start_v;
              q.start_omega_radps = start_omega;
-             if (std::isnan(deadline_ms) || deadline_ms < 0) raiseInput("deadline_ms must be a positive number of milliseconds");
-             if (deadline_ms > 0 && std::isfinite(deadline_ms)) {
-               q.deadline = std::chrono::steady_clock::now() +
-                            std::chrono::microseconds(static_cast<long long>(deadline_ms * 1000.0));
-             }
+             setDeadline(deadline_ms, &q);
              return pl.plan(q);
+           })
+      .def("_replan",
+           [](const PyPlanner& pl, const std::vector<double>& start, const PyPlanResult& previous, double start_v,
+              double start_omega, double deadline_ms) {
+             if (!previous.full) raiseInput("replan needs a PlanResult of this planner");
+             rt::Query q;
+             q.start = poseFrom(start, "start");
+             q.goal = previous.goal;
+             q.start_v_mps = start_v;
+             q.start_omega_radps = start_omega;
+             setDeadline(deadline_ms, &q);
+             return pl.plan(q, &previous);
            })
       .def_property_readonly("map", [](const PyPlanner& pl) { return PyMap{pl.map()}; });
 

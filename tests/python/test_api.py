@@ -245,3 +245,48 @@ def test_compiler_unavailable_is_clear():
     with pytest.raises(planemap.CompilerUnavailable) as e:
         planemap.compile(np.zeros((5, 3)))
     assert "PLANEMAP_BUILD_COMPILER" in e.value.message
+
+
+def test_replan_from_the_way_warm_starts(platform, platform_plan):
+    _, _, m = platform
+    planner = planemap.Planner(m)
+    first = platform_plan
+    t = 0.3 * first.duration_s
+    s = first.trajectory.sample(t)
+    r = planner.replan((s["x"], s["y"], s["z"], s["yaw"]), first, start_v=s["v"], start_omega=s["omega"])
+    assert r.ok and r.warm_started and r.iterations < first.iterations
+    assert r.duration_s == pytest.approx(first.duration_s - t, rel=0.05)
+    start = r.trajectory.sample(0.0)
+    assert start["v"] == pytest.approx(s["v"], abs=1e-6) and start["omega"] == pytest.approx(s["omega"], abs=1e-6)
+    end = r.trajectory.sample(r.duration_s)
+    assert abs(end["x"] - 14) < 0.01 and abs(end["y"] - 4) < 0.01
+    # From a pose far off the previous trajectory: planned afresh, to the same goal.
+    fresh = planner.replan((26, 11, 0, 0.0), first)
+    assert fresh.ok and not fresh.warm_started
+    with pytest.raises(planemap.InputError):
+        planner.replan((1, 2, 0, 0), "not a result")
+
+
+def test_threads_plan_on_one_map_as_serially(platform, platform_plan):
+    _, _, m = platform
+    planner = planemap.Planner(m)
+    goals = [PLATFORM_QUERY[1], (28, 5, 0, 0), (2, 5, 0, 0), (14, 6, 1.6, 0)]
+    serial = [planner.plan(PLATFORM_QUERY[0], g, check=False) for g in goals]
+    results = [None] * len(goals)
+
+    def work(i):
+        results[i] = planner.plan(PLATFORM_QUERY[0], goals[i], check=False)
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(len(goals))]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    times = np.linspace(0, 100, 501)
+    for a, b in zip(serial, results):
+        assert a.status == b.status and a.iterations == b.iterations
+        if a.ok:
+            sa, sb = a.trajectory.sample(times), b.trajectory.sample(times)
+            for k in sa:
+                np.testing.assert_array_equal(sa[k], sb[k])
+    assert sum(r.ok for r in serial) >= 3

@@ -129,13 +129,31 @@ class Planner:
         deadline_ms: give up (status timed_out) after this long, 0 for none. Returns a
         PlanResult; unless check=False, a status other than ok raises planemap.PlanError
         carrying the status, the message and the result."""
-        try:
-            s = [float(x) for x in start]
-            g = [float(x) for x in goal]
-        except (TypeError, ValueError):
-            raise InputError("invalid_argument",
-                             "start and goal must be sequences of 4 numbers x, y, z, yaw") from None
-        r = self._impl._plan(s, g, float(start_v), float(start_omega), float(deadline_ms))
-        if check and not r.ok:
-            raise PlanError(r.status, r.message, r)
-        return r
+        r = self._impl._plan(_pose(start, "start"), _pose(goal, "goal"), float(start_v), float(start_omega),
+                             float(deadline_ms))
+        return _checked(r, check)
+
+    def replan(self, start, previous, start_v=0.0, start_omega=0.0, deadline_ms=0.0, check=True):
+        """Replans from `start` (the robot's pose on the way, with its start_v and start_omega)
+        towards the goal of `previous`, an ok PlanResult of this planner: Ipopt starts from the
+        previous solution shifted to the start, with no new search (a few iterations when the
+        start is on the previous trajectory). Plans afresh when the start is too far off it;
+        result.warm_started says which. Raises as plan() does."""
+        if not isinstance(previous, PlanResult):
+            raise InputError("invalid_argument", f"replan needs a PlanResult, got {type(previous).__name__}")
+        r = self._impl._replan(_pose(start, "start"), previous, float(start_v), float(start_omega),
+                               float(deadline_ms))
+        return _checked(r, check)
+
+
+def _pose(p, what):
+    try:
+        return [float(x) for x in p]
+    except (TypeError, ValueError):
+        raise InputError("invalid_argument", f"{what} must be a sequence of 4 numbers x, y, z, yaw") from None
+
+
+def _checked(r, check):
+    if check and not r.ok:
+        raise PlanError(r.status, r.message, r)
+    return r
