@@ -52,7 +52,7 @@ nlohmann::json vec3(const planemap::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 std::string withConfigHint(const std::string& message) {
   std::vector<planemap::ParameterDefault> params;
   for (const pc::ParameterInfo& p : pc::compilerParameters()) params.push_back({p.key, p.default_value});
-  return message + planemap::parameterHint(message, params, "--set", "'planemapc config'");
+  return message + planemap::parameterHint(message, params, planemap::setFlag, "'planemapc config' lists every key");
 }
 
 /// A compile failure a parameter can fix, with that parameter and a value to try.

@@ -16,6 +16,12 @@ namespace ps = planemap::scenes;
 
 namespace {
 
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 int fail(const std::string& message) {
   std::fprintf(stderr, "planemap-scenes: error: %s\n", message.c_str());
   return 2;
@@ -33,11 +39,15 @@ int writeRandom(std::uint64_t seed, const std::string& out_dir, const std::strin
   planemap::Status st = ps::generateRandomBuilding(seed, ps::RandomBuildingConfig{}, &b);
   if (!st.ok()) return fail(st.message());
   if (app.count("--density")) {
-    if (!(density > 0.0)) return fail("--density must be > 0 points/m^2 (got " + std::to_string(density) + ")");
+    if (!(density > 0.0))
+      return fail("--density must be > 0 points/m^2 (got " + num(density) + "); this building's own is " +
+                  num(b.sample.density_per_m2) + ", e.g. --density " + num(b.sample.density_per_m2));
     b.sample.density_per_m2 = density;
   }
   if (app.count("--noise-m")) {
-    if (!(noise >= 0.0)) return fail("--noise-m must be >= 0 (got " + std::to_string(noise) + ")");
+    if (!(noise >= 0.0))
+      return fail("--noise-m must be >= 0 (got " + num(noise) + "); this building's own is " + num(b.sample.noise_m) +
+                  ", e.g. --noise-m " + num(b.sample.noise_m));
     b.sample.noise_m = noise;
   }
   if (!format.empty()) b.format = format;
@@ -52,7 +62,7 @@ int writeRandom(std::uint64_t seed, const std::string& out_dir, const std::strin
     return 0;
   }
   std::error_code ec;
-  if (!std::filesystem::is_directory(out_dir, ec)) return fail("output folder '" + out_dir + "' does not exist");
+  if (!std::filesystem::is_directory(out_dir, ec)) return fail("output folder '" + out_dir + "' does not exist; create it, or give an existing one with -o");
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Eigen::Vector3f> points;
   ps::SampleStats stats;
@@ -159,10 +169,14 @@ static int run(int argc, char** argv) {
   cfg.seed = seed;
   cfg.density_per_m2 = density < 0.0 && !app.count("--density") ? scene.density_per_m2 : density;
   cfg.noise_m = !app.count("--noise-m") ? scene.noise_m : noise;
-  if (!(cfg.density_per_m2 > 0.0)) return fail("--density must be > 0 points/m^2 (got " + std::to_string(cfg.density_per_m2) + ")");
-  if (!(cfg.noise_m >= 0.0)) return fail("--noise-m must be >= 0 (got " + std::to_string(cfg.noise_m) + ")");
+  if (!(cfg.density_per_m2 > 0.0))
+    return fail("--density must be > 0 points/m^2 (got " + num(cfg.density_per_m2) + "); the scene's own is " +
+                num(scene.density_per_m2) + ", e.g. --density " + num(scene.density_per_m2));
+  if (!(cfg.noise_m >= 0.0))
+    return fail("--noise-m must be >= 0 (got " + num(cfg.noise_m) + "); the scene's own is " + num(scene.noise_m) +
+                ", e.g. --noise-m " + num(scene.noise_m));
   std::error_code ec;
-  if (!std::filesystem::is_directory(out_dir, ec)) return fail("output folder '" + out_dir + "' does not exist");
+  if (!std::filesystem::is_directory(out_dir, ec)) return fail("output folder '" + out_dir + "' does not exist; create it, or give an existing one with -o");
 
   ps::GroundTruth truth;
   st = ps::computeGroundTruth(scene, &truth);

@@ -8,12 +8,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "planemap/common/map_io.hpp"
 #include "planemap/common/map_layout.hpp"
+#include "planemap/common/parameter_hint.hpp"
 #include "planemap/common/status.hpp"
 #include "planemap/runtime/planner.hpp"
 #include "planemap/version.hpp"
@@ -41,6 +43,20 @@ struct PyFailure {
   throw PyFailure{kind, planemap::toString(s.code()), s.message()};
 }
 [[noreturn]] void raiseInput(const std::string& message) { throw PyFailure{"InputError", "invalid_argument", message}; }
+
+/// One setting the way Python gives it: {'grid.resolution_m': 0.1}, {'gravity.up': 'auto'}.
+std::string pythonSetting(const std::string& key, const std::string& value) {
+  char* end = nullptr;
+  std::strtod(value.c_str(), &end);
+  const bool number = !value.empty() && end && *end == '\0';
+  return "config={'" + key + "': " + (number ? value : "'" + value + "'") + "}";
+}
+
+/// A config error, with the default of the key it names or the nearest key to an unknown one.
+[[noreturn]] void raiseConfig(const planemap::Status& s, const std::vector<planemap::ParameterDefault>& params) {
+  throw PyFailure{"ConfigError", planemap::toString(s.code()),
+                  s.message() + planemap::parameterHint(s.message(), params, pythonSetting, "docs/parameters*.md list every key")};
+}
 
 using SharedMap = std::shared_ptr<const planemap::Map>;
 
@@ -97,16 +113,22 @@ struct PyPlanResult {
   std::string worst_constraint;
 };
 
+std::vector<planemap::ParameterDefault> plannerDefaults() {
+  std::vector<planemap::ParameterDefault> out;
+  for (const rt::PlannerParameter& p : rt::plannerParameters()) out.push_back({p.key, p.default_value});
+  return out;
+}
+
 class PyPlanner {
  public:
   PyPlanner(const PyMap& map, const std::string& config_json) : map_(map.map) {
     rt::PlannerConfig config;
     if (!config_json.empty()) {
       const planemap::Status s = rt::applyPlannerYaml(config_json, "planner config", &config);
-      if (!s.ok()) raise("ConfigError", s);
+      if (!s.ok()) raiseConfig(s, plannerDefaults());
     }
     const planemap::Status v = rt::validatePlannerConfig(config);
-    if (!v.ok()) raise("ConfigError", v);
+    if (!v.ok()) raiseConfig(v, plannerDefaults());
     planner_ = std::make_unique<rt::Planner>(*map_, config);
   }
 
@@ -239,7 +261,11 @@ planemap::compiler::CompilerConfig compilerConfig(const std::string& config_json
   planemap::compiler::CompilerConfig config;
   if (!config_json.empty()) {
     const planemap::Status s = planemap::compiler::applyConfigYaml(config_json, "compiler config", &config);
-    if (!s.ok()) raise("ConfigError", s);
+    if (!s.ok()) {
+      std::vector<planemap::ParameterDefault> params;
+      for (const auto& p : planemap::compiler::compilerParameters()) params.push_back({p.key, p.default_value});
+      raiseConfig(s, params);
+    }
   }
   return config;
 }

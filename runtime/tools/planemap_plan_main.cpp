@@ -114,7 +114,7 @@ Status writeTrajectory(const rt::PlanResult& plan, const planemap::Map& map, con
 std::string withConfigHint(const std::string& message) {
   std::vector<planemap::ParameterDefault> params;
   for (const rt::PlannerParameter& p : rt::plannerParameters()) params.push_back({p.key, p.default_value});
-  return message + planemap::parameterHint(message, params, "--set", "--print-config");
+  return message + planemap::parameterHint(message, params, planemap::setFlag, "--print-config lists every key");
 }
 
 std::string num(double v) {
@@ -127,6 +127,13 @@ std::string num(double v) {
 std::string planHint(const rt::PlanResult& r, const rt::Query& q, const planemap::Map& map, const rt::PlannerConfig& c,
                      double deadline_ms) {
   switch (r.status) {
+    case rt::PlanStatus::kInvalidInput:  // a start state beyond the robot's limits (the message names the limit)
+      if (r.message.find("robot.v_max_mps") != std::string::npos)
+        return "if the robot can go that fast try --set robot.v_max_mps=" + num(std::ceil(std::abs(q.start_v_mps) * 10) / 10);
+      if (r.message.find("robot.omega_max_radps") != std::string::npos)
+        return "if the robot can turn that fast try --set robot.omega_max_radps=" +
+               num(std::ceil(std::abs(q.start_omega_radps) * 10) / 10);
+      return "";
     case rt::PlanStatus::kTimedOut:
       return deadline_ms > 0 ? "try --deadline-ms " + num(deadline_ms * 4) : "";
     case rt::PlanStatus::kStartOutsideMap:

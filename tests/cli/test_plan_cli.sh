@@ -72,6 +72,7 @@ check "... and with it the plan is ok" '"$plan" "$dir/p.pmap" --start 15.35,10,0
 hint=$("$plan" "$dir/p.pmap" --start 27,10,0.9,3.14159 --goal 14,4,1.6,1.5708 | sed -n "s/^hint: .*try --set //p")
 check "start 0.9 m above the floor: the hint names locate.above_tolerance_m ($hint)" 'printf "%s" "$hint" | grep -q "^locate.above_tolerance_m=1$"'
 check "... and with it the plan is ok" '"$plan" "$dir/p.pmap" --start 27,10,0.9,3.14159 --goal 14,4,1.6,1.5708 --set "$hint" | grep -q "^status: ok"'
+check "start at 50 m/s: the hint names robot.v_max_mps=50" '"$plan" "$dir/p.pmap" "${Q[@]}" --start-v 50 | grep -q "^hint: .*--set robot.v_max_mps=50$"'
 check "start off every plane: no hint" '! "$plan" "$dir/p.pmap" --start 500,500,0,0 --goal 14,4,1.6,0 | grep -q "^hint:"'
 hint=$("$plan" "$dir/p.pmap" "${Q[@]}" --deadline-ms 5 --json)
 check "timed out: --json carries the hint" 'printf "%s" "$hint" | grep -q "\"hint\":\"try --deadline-ms 20\""'

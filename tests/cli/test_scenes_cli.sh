@@ -17,6 +17,7 @@ check "--list names the scenes" '"$bin" --list | grep -q multilayer'
 check "--help documents options" '"$bin" --help | grep -q -- "--density"'
 check "--queries prints name start goal per query" '"$bin" multilayer --queries | grep -q "^low_to_high [-0-9.e]*,[-0-9.e]*,[-0-9.e]*,[-0-9.e]* [-0-9.e]*,[-0-9.e]*,[-0-9.e]*,[-0-9.e]*$"'
 check "--version prints the version" '"$bin" --version | grep -q "^planemap-scenes [0-9]"'
+check "--version says it reads and writes no map, and the format planemapc writes" '"$bin" --version | grep -q "^map format: none read or written (the maps planemapc [0-9.]* writes are 1\.[0-9]*)$"'
 
 expect_error() {  # name, expected text, args...
   local name="$1" text="$2"; shift 2
@@ -29,8 +30,8 @@ expect_error() {  # name, expected text, args...
   rm -rf "$out"
 }
 expect_error "unknown scene" "unknown scene 'castle'" castle
-expect_error "negative density" "density" planes --density -5
-expect_error "negative noise" "noise" planes --noise-m -0.1
+expect_error "negative density, with a value to try" "density.*e.g. --density [0-9]" planes --density -5
+expect_error "negative noise, with a value to try" "noise.*e.g. --noise-m [0-9]" planes --noise-m -0.1
 printf 'name: bad\nslabs: [{name: a, polygon: [[0,0],[1,0]], z_m: 0}]\n' > "$dir/bad.yaml"
 expect_error "bad scene file" "polygon" --scene-file "$dir/bad.yaml"
 err=$("$bin" planes -o /nonexistent/dir 2>&1 >/dev/null); rc=$?

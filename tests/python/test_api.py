@@ -169,8 +169,15 @@ def test_bad_compile_inputs_raise(platform):
         planemap.compile(np.zeros((5, 3)), config={"grid": {"bogus_m": 1}})
     assert e.value.status == "invalid_argument" and "grid.bogus_m" in e.value.message
     with pytest.raises(planemap.ConfigError) as e:
+        planemap.compile(np.zeros((5, 3)), config={"grid.resolution": 0.2})
+    assert "did you mean 'grid.resolution_m'? e.g. config={'grid.resolution_m': 0.1}" in e.value.message
+    with pytest.raises(planemap.ConfigError) as e:
         planemap.compile(np.zeros((5, 3)), config={"grid.resolution_m": -1})
     assert "grid.resolution_m" in e.value.message and "outside" in e.value.message
+    assert e.value.message.endswith("try config={'grid.resolution_m': 0.1} (the default)")
+    with pytest.raises(planemap.ConfigError) as e:
+        planemap.compile(np.zeros((5, 3)), config={"gravity.up": "sideways"})
+    assert "try config={'gravity.up': 'auto'} (the default)" in e.value.message
     with pytest.raises(planemap.CompileError) as e:
         planemap.compile_files(["/nonexistent/cloud.pcd"])
     assert "/nonexistent/cloud.pcd" in e.value.message
@@ -182,10 +189,10 @@ def test_bad_plan_inputs_raise(platform):
     _, _, m = platform
     with pytest.raises(planemap.ConfigError) as e:
         planemap.Planner(m, {"robot": {"v_max_mps": -1}})
-    assert "robot.v_max_mps" in e.value.message
+    assert "robot.v_max_mps" in e.value.message and "config={'robot.v_max_mps': 1}" in e.value.message
     with pytest.raises(planemap.ConfigError) as e:
         planemap.Planner(m, {"robot.nonsense": 1})
-    assert "robot.nonsense" in e.value.message
+    assert "robot.nonsense" in e.value.message and "list every key" in e.value.message
     with pytest.raises(planemap.InputError):
         planemap.Planner("not a map")
     planner = planemap.Planner(m)

@@ -5,6 +5,7 @@
 // parameter tables: the default of a known key, the nearest known key of an unknown one.
 #include <algorithm>
 #include <cctype>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +16,9 @@ struct ParameterDefault {
   std::string key;            ///< dotted, e.g. "grid.resolution_m"
   std::string default_value;  ///< as the config takes it
 };
+
+/// "--set key=value", the CLIs' way to give one setting.
+inline std::string setFlag(const std::string& key, const std::string& value) { return "--set " + key + "=" + value; }
 
 namespace detail {
 inline std::size_t editDistance(const std::string& a, const std::string& b) {
@@ -36,9 +40,11 @@ inline std::size_t editDistance(const std::string& a, const std::string& b) {
 /// What to append to a config error `message`, "" when it names no parameter: for
 /// "unknown ... key 'K'" the nearest known key ("; did you mean 'grid.resolution_m'? ..."),
 /// for a message that names a known key its default ("; try grid.resolution_m=0.1, the default").
-/// `set_flag` is how the program takes one value ("--set"); `list_command` what lists every key.
+/// `setting(key, value)` spells one setting the way the caller takes it ("--set key=value" for
+/// the CLIs); `list_hint` says what lists every key (for an unknown key with no near match).
 inline std::string parameterHint(const std::string& message, const std::vector<ParameterDefault>& params,
-                                 const std::string& set_flag, const std::string& list_command) {
+                                 const std::function<std::string(const std::string&, const std::string&)>& setting,
+                                 const std::string& list_hint) {
   const auto unknown = message.find("unknown config key '") != std::string::npos ? message.find("unknown config key '") + 20
                        : message.find("unknown key '") != std::string::npos    ? message.find("unknown key '") + 13
                                                                                : std::string::npos;
@@ -50,8 +56,8 @@ inline std::string parameterHint(const std::string& message, const std::vector<P
       const std::size_t d = detail::editDistance(key, p.key);
       if (!best || d < best_d) best = &p, best_d = d;
     }
-    if (!best || best_d > std::max<std::size_t>(3, key.size() / 3)) return "; " + list_command + " lists every key";
-    return "; did you mean '" + best->key + "'? e.g. " + set_flag + " " + best->key + "=" + best->default_value;
+    if (!best || best_d > std::max<std::size_t>(3, key.size() / 3)) return "; " + list_hint;
+    return "; did you mean '" + best->key + "'? e.g. " + setting(best->key, best->default_value);
   }
   // The longest known key the message names (so that "a.b_m" wins over "a.b").
   const ParameterDefault* named = nullptr;
@@ -64,7 +70,7 @@ inline std::string parameterHint(const std::string& message, const std::vector<P
     if (!named || p.key.size() > named->key.size()) named = &p;
   }
   if (!named || message.find(named->key + "=") != std::string::npos) return "";
-  return "; try " + set_flag + " " + named->key + "=" + named->default_value + " (the default)";
+  return "; try " + setting(named->key, named->default_value) + " (the default)";
 }
 
 }  // namespace planemap
