@@ -221,6 +221,10 @@ py::dict sampleArray(const rt::Trajectory& traj, const py::array_t<double, py::a
   py::array_t<std::int32_t> plane(shape);
   std::int32_t* plane_ptr = plane.mutable_data();
   const double* t = times.data();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    // Trajectory::sample clamps ±inf into the trajectory but returns no meaningful state for NaN.
+    if (std::isnan(t[i])) raiseInput("times[" + std::to_string(i) + "] is NaN; sample needs times in seconds");
+  }
   {
     py::gil_scoped_release release;
     for (py::ssize_t i = 0; i < n; ++i) {
@@ -563,7 +567,11 @@ PYBIND11_MODULE(_planemap, m) {
       .def_property_readonly("length", [](const PyTrajectory& t) { return t.traj->length(); }, "[m]")
       .def_property_readonly("empty", [](const PyTrajectory& t) { return t.traj->empty(); })
       .def_property_readonly("segments", [](const PyTrajectory& t) { return t.traj->segments().size(); })
-      .def("_sample_one", [](const PyTrajectory& t, double time) { return stateDict(t.traj->sample(time)); })
+      .def("_sample_one",
+           [](const PyTrajectory& t, double time) {
+             if (std::isnan(time)) raiseInput("the time is NaN; sample needs a time in seconds");
+             return stateDict(t.traj->sample(time));
+           })
       .def("_sample_array",
            [](const PyTrajectory& t, const py::array_t<double, py::array::c_style | py::array::forcecast>& times) {
              return sampleArray(*t.traj, times);

@@ -135,8 +135,14 @@ def test_vector_sampling_matches_scalar(platform_plan):
     assert grid["v"].shape == (3, 4)
     np.testing.assert_array_equal(grid["v"].ravel(), vec["v"][:12])
     assert traj.sample(np.array([], dtype=float))["t"].shape == (0,)
-    # Integer times are converted, the clamp holds.
+    # Integer times are converted, the clamp holds (infinities too); NaN is refused.
     assert traj.sample(np.array([-5, 10**6]))["t"].tolist() == [0.0, traj.duration]
+    assert traj.sample(np.array([-np.inf, np.inf]))["t"].tolist() == [0.0, traj.duration]
+    with pytest.raises(planemap.InputError) as e:
+        traj.sample(np.array([1.0, np.nan]))
+    assert "times[1] is NaN" in e.value.message
+    with pytest.raises(planemap.InputError):
+        traj.sample(float("nan"))
 
 
 def test_bad_map_files_raise(tmp_path, platform):

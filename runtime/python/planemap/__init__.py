@@ -19,8 +19,9 @@ from ._errors import (CompileError, CompilerUnavailable, ConfigError, Error, Inp
 from . import _planemap
 from ._planemap import FORMAT_VERSION, HAS_COMPILER, Map, Plane, PlanResult, Trajectory, __version__
 
+# Not "compile": `from planemap import *` would hide Python's built-in compile().
 __all__ = [
-    "load_map", "compile", "compile_files", "read_cloud", "Planner", "Map", "Plane", "PlanResult",
+    "load_map", "compile_report", "compile_files", "read_cloud", "Planner", "Map", "Plane", "PlanResult",
     "Trajectory", "Error", "MapError", "ConfigError", "InputError", "CompileError",
     "CompilerUnavailable", "PlanError", "CELL_STATES", "FORMAT_VERSION", "HAS_COMPILER",
     "__version__",
