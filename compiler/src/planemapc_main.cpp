@@ -56,12 +56,14 @@ std::string withConfigHint(const std::string& message) {
 }
 
 /// A compile failure a parameter can fix, with that parameter and a value to try.
-std::string withCompileHint(const std::string& message, const pc::CompilerConfig& config) {
+std::string withCompileHint(const std::string& message, const pc::CompilerConfig& config, const pc::CompileReport& report) {
   auto starts = [&](const char* prefix) { return message.rfind(prefix, 0) == 0; };
   if (starts("no traversable surface found"))
     return message + "; for smaller planes try --set classify.min_plane_area_m2=" + fmtNum(config.classify.min_plane_area_m2 / 4) +
            ", for a tilted scan --up x,y,z";
-  if (starts("preanalyse: fewer than"))
+  // Only where the filters took the points: a cloud that never had enough gains nothing.
+  if (starts("preanalyse: fewer than") &&
+      report.input_points - report.non_finite_dropped > static_cast<std::size_t>(std::max(10, config.preanalyse.graph_neighbours + 1)))
     return message + "; for a small or sparse cloud try --set preanalyse.voxel_size_m=" + fmtNum(config.preanalyse.voxel_size_m / 2);
   if (starts("rasterise:") && message.find("grid.resolution_m") != std::string::npos)
     return message + ", e.g. --set grid.resolution_m=" + fmtNum(config.grid.resolution_m * 2);
@@ -111,7 +113,7 @@ int runBuild(const std::vector<std::string>& inputs, const std::string& output, 
   planemap::Map map;
   pc::CompileReport report;
   Status s = pc::compileFiles(inputs, config, &map, &report, on_stage);
-  if (!s.ok()) return fail(withCompileHint(s.message(), config));
+  if (!s.ok()) return fail(withCompileHint(s.message(), config, report));
   s = planemap::writeMap(map, output);
   if (!s.ok()) return fail(s.message());
   if (!stats_path.empty()) {

@@ -51,6 +51,8 @@ printf 'nan nan nan\nnan nan nan\n' > "$dir/nan.xyz"
 expect_error "all points NaN" "NaN" build "$dir/nan.xyz" -o "$dir/out.pmap"
 awk 'BEGIN { for (i = 0; i < 60; i++) for (j = 0; j < 40; j++) printf "%.3f 0 %.3f\n", i * 0.05, j * 0.05 }' > "$dir/wall.xyz"
 expect_error "no traversable surface, with the parameter to try" "no traversable surface.*try --set classify.min_plane_area_m2=0.25" build "$dir/wall.xyz" -o "$dir/out.pmap"
+awk 'BEGIN { for (i = 0; i < 8; i++) printf "%.3f %.3f 0\n", i * 0.01, i * 0.013 }' > "$dir/few.xyz"
+expect_error "eight points: too few, and no parameter to try" "fewer than 21 points left after filtering$" build "$dir/few.xyz" -o "$dir/out.pmap"
 expect_error "bad config value, with its default to try" "grid.resolution_m = -2 is outside.*try --set grid.resolution_m=0.1 (the default)" build "$dir/platform.pcd" -o "$dir/out.pmap" --set grid.resolution_m=-2
 printf 'grid:\n  resolution_mm: 2\n' > "$dir/bad.yaml"
 expect_error "bad config file, with the key meant" "grid.resolution_mm.*did you mean 'grid.resolution_m'" build "$dir/platform.pcd" -o "$dir/out.pmap" --config "$dir/bad.yaml"
