@@ -19,7 +19,9 @@ if(NOT pybind11_FOUND)
                       "or configure with -DPLANEMAP_BUILD_PYTHON=OFF")
 endif()
 
-set(PLANEMAP_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages"
+# lib/python3/dist-packages whatever the library folder: with the prefix /usr that is where
+# Debian's python3 looks already.
+set(PLANEMAP_PYTHON_INSTALL_DIR "lib/python3/dist-packages"
     CACHE STRING "Where the package planemap is installed, relative to the prefix")
 set(PLANEMAP_PYTHON_BUILD_DIR "${PROJECT_BINARY_DIR}/python" CACHE INTERNAL "")
 
