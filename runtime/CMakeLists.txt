@@ -19,6 +19,7 @@ planemap_add_library(runtime SHARED SOURCES
   src/ms_problem.cpp
   src/ms_problem_eval.cpp
   src/ms_problem_hessian.cpp
+  src/symmetric_abs.cpp
   src/condensed_kkt.cpp
   src/condensed_aug_solver.cpp
   src/ipopt_solve.cpp

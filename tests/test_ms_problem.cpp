@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 
 #include <atomic>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include "planemap/runtime/esdf_lookup.hpp"
 #include "planemap/runtime/ms_problem.hpp"
 #include "planemap/runtime/speed_limit.hpp"
+#include "planemap/runtime/symmetric_abs.hpp"
 
 // Every allocation in this test binary is counted, so a test can show that sampling a
 // trajectory allocates nothing. The replaced operator new and delete are a matched
@@ -172,6 +174,125 @@ TEST(MsProblem, HessianMatchesFiniteDifferencesAndConvexifiedIsSemidefinite) {
     if (eig0.eigenvalues().minCoeff() >= 0.0) {
       EXPECT_LT((E0 - C0).norm(), 1e-6 * std::max(1.0, E0.norm()));
     }
+  }
+}
+
+/// |H| by a full eigendecomposition, the reference for flipNegativeEigenvalues.
+Eigen::MatrixXd absByEigendecomposition(const Eigen::MatrixXd& H) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
+  return eig.eigenvectors() * eig.eigenvalues().cwiseAbs().asDiagonal() * eig.eigenvectors().transpose();
+}
+
+// The flip (eigenvalues alone, inverse iteration for the negative ones) equals a full
+// eigendecomposition's V |Λ| Vᵀ on matrices built to be hard for it: one to thirteen negative
+// eigenvalues (past six it takes the full decomposition), clusters of equal ones, negative ones
+// next to positive ones of the same size, tiny ones, zero and a semidefinite matrix unchanged.
+TEST(SymmetricAbs, FlipEqualsAFullEigendecomposition) {
+  using Mat13 = Eigen::Matrix<double, 13, 13>;
+  std::mt19937 rng(17);
+  std::normal_distribution<double> n01;
+  auto randomOrthogonal = [&]() {
+    Mat13 A;
+    for (int i = 0; i < 169; ++i) A(i) = n01(rng);
+    return Mat13(Eigen::HouseholderQR<Mat13>(A).householderQ());
+  };
+  std::vector<Eigen::Matrix<double, 13, 1>> spectra;
+  for (int neg = 0; neg <= 13; ++neg) {
+    Eigen::Matrix<double, 13, 1> l;
+    for (int i = 0; i < 13; ++i) l[i] = i < neg ? -std::exp(3.0 * n01(rng)) : std::exp(3.0 * n01(rng));
+    spectra.push_back(l);
+  }
+  Eigen::Matrix<double, 13, 1> cluster = Eigen::Matrix<double, 13, 1>::Constant(5.0);
+  cluster.head<4>().setConstant(-2.0);  // four equal negative eigenvalues
+  spectra.push_back(cluster);
+  Eigen::Matrix<double, 13, 1> mirrored = Eigen::Matrix<double, 13, 1>::LinSpaced(13, 1.0, 13.0);
+  mirrored.head<3>() << -3.0, -2.0, -1.0;  // −3 and 3, −2 and 2, −1 and 1
+  spectra.push_back(mirrored);
+  Eigen::Matrix<double, 13, 1> tiny = Eigen::Matrix<double, 13, 1>::Constant(1e3);
+  tiny.head<3>() << -1e-9, -1e-13, 0.0;  // tiny and zero eigenvalues
+  spectra.push_back(tiny);
+  Eigen::Matrix<double, 13, 1> semidefinite = Eigen::Matrix<double, 13, 1>::LinSpaced(13, 0.0, 12.0);
+  spectra.push_back(semidefinite);
+  int negative_seen = 0;
+  for (std::size_t t = 0; t < spectra.size(); ++t)
+    for (int rep = 0; rep < 4; ++rep) {
+      const Mat13 Q = randomOrthogonal();
+      Mat13 H = Q * spectra[t].asDiagonal() * Q.transpose();
+      H = 0.5 * (H + H.transpose()).eval();
+      const Eigen::MatrixXd want = absByEigendecomposition(H);
+      Mat13 got = H;
+      flipNegativeEigenvalues(&got);
+      const double scale = spectra[t].cwiseAbs().maxCoeff();
+      EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-10 * scale) << "spectrum " << t << " repetition " << rep;
+      negative_seen += (spectra[t].array() < 0.0).count() > 0;
+    }
+  EXPECT_GT(negative_seen, 40);
+  Mat13 zero = Mat13::Zero();
+  flipNegativeEigenvalues(&zero);
+  EXPECT_EQ(zero.cwiseAbs().maxCoeff(), 0.0);
+}
+
+// The convexified Hessian's blocks are exactly the plain blocks' |H| (a full eigendecomposition of
+// each block as the reference), at random points with large multipliers (many negative
+// eigenvalues per block).
+TEST(MsProblem, ConvexHessianBlocksAreTheAbsoluteValuesOfThePlainOnes) {
+  Fixture f;
+  f.config.convex_hessian = false;
+  const MsProblem exact(f.map, f.spec, f.limits, f.config);
+  f.config.convex_hessian = true;
+  const MsProblem convex(f.map, f.spec, f.limits, f.config);
+  ASSERT_EQ(exact.numHessianNonzeros(), 91 * exact.numSegments());  // one 13×13 lower triangle each, in order
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  int flipped = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    const std::vector<double> x = randomPoint(exact, &rng);
+    std::vector<double> lambda(static_cast<std::size_t>(exact.numConstraints()));
+    for (double& l : lambda) l = u(rng);
+    std::vector<double> ve(static_cast<std::size_t>(exact.numHessianNonzeros())), vc(ve.size());
+    exact.hessianValues(x.data(), 0.7, lambda.data(), ve.data());
+    convex.hessianValues(x.data(), 0.7, lambda.data(), vc.data());
+    for (int k = 0; k < exact.numSegments(); ++k) {
+      Eigen::MatrixXd E(13, 13), C(13, 13);
+      const double* pe = ve.data() + 91 * k;
+      const double* pc = vc.data() + 91 * k;
+      for (int a = 0; a < 13; ++a)
+        for (int b = 0; b <= a; ++b, ++pe, ++pc) E(a, b) = E(b, a) = *pe, C(a, b) = C(b, a) = *pc;
+      const Eigen::MatrixXd want = absByEigendecomposition(E);
+      EXPECT_LT((C - want).cwiseAbs().maxCoeff(), 1e-10 * std::max(1.0, want.cwiseAbs().maxCoeff())) << "segment " << k;
+      flipped += (C - E).norm() > 1e-8 * E.norm();
+    }
+  }
+  EXPECT_GT(flipped, 0) << "no block had a negative eigenvalue";
+}
+
+// An Ipopt iteration allocates nothing in the NLP: after the first call, the objective, the
+// constraints with their Jacobian and the Hessian (both kinds) at new points use only the
+// problem's own scratch space.
+TEST(MsProblem, EvaluationsAllocateNothing) {
+  Fixture f;
+  for (bool convex : {false, true}) {
+    f.config.convex_hessian = convex;
+    const MsProblem p(f.map, f.spec, f.limits, f.config);
+    std::mt19937 rng(29);
+    std::vector<std::vector<double>> points;
+    for (int i = 0; i < 4; ++i) points.push_back(randomPoint(p, &rng));
+    std::vector<double> grad(static_cast<std::size_t>(p.numVariables())), g(static_cast<std::size_t>(p.numConstraints()));
+    std::vector<double> jac(static_cast<std::size_t>(p.numJacobianNonzeros())), h(static_cast<std::size_t>(p.numHessianNonzeros()));
+    std::vector<double> lambda(g.size(), 0.5);
+    double sink = p.objective(points[0].data(), grad.data());
+    p.constraints(points[0].data(), g.data(), jac.data());
+    p.hessianValues(points[0].data(), 1.0, lambda.data(), h.data());
+    const long before = g_allocations.load();
+    for (const std::vector<double>& x : points) {
+      sink += p.objective(x.data(), nullptr) + p.objective(x.data(), grad.data());
+      p.constraints(x.data(), g.data(), jac.data());
+      p.constraints(x.data(), g.data(), nullptr);
+      p.hessianValues(x.data(), 0.7, lambda.data(), h.data());
+      sink += g[0] + jac[0] + h[0];
+    }
+    EXPECT_EQ(g_allocations.load(), before) << "an evaluation allocated (convex_hessian " << convex << ")";
+    EXPECT_TRUE(std::isfinite(sink));
   }
 }
 

@@ -16,13 +16,13 @@
 // row linearly with a constant gradient, so their rows and columns are zero and the block is the
 // dynamics variables'. The objective's jerk term w T⁻⁵ (S d)ᵀ Q (S d) = w Σ Q_ab d_a d_b T^(p_a+p_b−5)
 // is differentiated the same way.
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
 #include "ms_nodes.hpp"
 #include "planemap/runtime/esdf_lookup.hpp"
 #include "planemap/runtime/speed_limit.hpp"
+#include "planemap/runtime/symmetric_abs.hpp"
 #include "quintic_hermite.hpp"
 
 namespace planemap::runtime {
@@ -30,12 +30,21 @@ namespace {
 
 using Mat13 = Eigen::Matrix<double, 13, 13>;
 
-/// T^e for a small integer e.
-double powT(double T, int e) {
-  double r = 1.0;
-  for (int i = 0; i < std::abs(e); ++i) r *= T;
-  return e >= 0 ? r : 1.0 / r;
-}
+/// T^e for the small integers e the block needs (−7 .. 2), computed once per block.
+class PowersOfT {
+ public:
+  explicit PowersOfT(double T) {
+    p_[kZero] = 1.0;
+    for (int e = 1; e <= 2; ++e) p_[kZero + e] = p_[kZero + e - 1] * T;
+    const double inv = 1.0 / T;
+    for (int e = 1; e <= kZero; ++e) p_[kZero - e] = p_[kZero - e + 1] * inv;
+  }
+  double operator()(int e) const { return p_[kZero + e]; }
+
+ private:
+  static constexpr int kZero = 7;
+  double p_[kZero + 3];
+};
 
 }  // namespace
 
@@ -44,6 +53,7 @@ void MsProblem::segmentHessian(const double* x, int k, double sigma, const doubl
   const Segment& s = segments_[static_cast<std::size_t>(k)];
   const int N = config_.simpson_intervals;
   const double T = x[durationVar(k)], h = T / (3.0 * N);
+  const PowersOfT powT(T);
   const Vec2* frozen = scratch_->frozen.data();
   // Per node: the curvature C in (θ, v), the first derivatives of L in θ, ω, v, a, and K.
   constexpr int kNodes = kMaxSimpsonIntervals + 1;
@@ -119,14 +129,24 @@ void MsProblem::segmentHessian(const double* x, int k, double sigma, const doubl
   u /= 3.0 * N;
 
   Mat13 H = Mat13::Zero();
-  // Σ Jᵀ C J over the nodes, J = [∇θ; ∇v] (2×13).
-  Eigen::Matrix<double, 13, 2> J;
+  // Σ Jᵀ C J over the nodes, J = [∇θ; ∇v] (2×13). ∇θ is zero outside θ's data and T, ∇v outside
+  // s's data and T, and no row is curved in v alone (C₁₁ = 0: v enters the coupling rows
+  // linearly, the integrand as v times a function of θ), so per node the sum is
+  // C₀₀ aθ aθᵀ + C₀₁ (aθ avᵀ + av aθᵀ) over the 7 entries aθ, av of the two gradients.
+  constexpr int kThetaT[7] = {0, 1, 2, 6, 7, 8, kT}, kArcT[7] = {3, 4, 5, 9, 10, 11, kT};
+  Eigen::Matrix<double, 7, 7> Htt = Eigen::Matrix<double, 7, 7>::Zero(), Htv = Eigen::Matrix<double, 7, 7>::Zero();
   for (int j = 0; j <= N; ++j) {
-    J.col(0) = nodes[j].d_theta;
-    J.col(1) = nodes[j].d_v;
-    const Eigen::Matrix<double, 13, 2> JC = J * C[j];
-    H.noalias() += JC.lazyProduct(J.transpose());  // coefficient-wise: GEMM is slower at this size
+    Eigen::Matrix<double, 7, 1> at, av;
+    for (int a = 0; a < 7; ++a) at[a] = nodes[j].d_theta[kThetaT[a]], av[a] = nodes[j].d_v[kArcT[a]];
+    Htt.noalias() += (C[j](0, 0) * at).lazyProduct(at.transpose());  // coefficient-wise: GEMM is slower at this size
+    Htv.noalias() += (C[j](0, 1) * at).lazyProduct(av.transpose());
   }
+  for (int a = 0; a < 7; ++a)
+    for (int b = 0; b < 7; ++b) {
+      H(kThetaT[a], kThetaT[b]) += Htt(a, b);
+      H(kThetaT[a], kArcT[b]) += Htv(a, b);
+      H(kArcT[b], kThetaT[a]) += Htv(a, b);
+    }
   H.row(kT) += u.transpose();
   H.col(kT) += u;
   // The node quantities' own curvature in T: per channel and derivative order, the node rows
@@ -141,10 +161,10 @@ void MsProblem::segmentHessian(const double* x, int k, double sigma, const doubl
     for (int j = 0; j <= N; ++j) r += weight[j] * node_rows_[static_cast<std::size_t>(3 * j + m)];
     for (int a = 0; a < 6; ++a) {
       const int e = kPowerOfT[a] - m;
-      const double cross = e * powT(T, e - 1) * r[a];
+      const double cross = e * powT(e - 1) * r[a];
       H(kT, idx[a]) += cross;
       H(idx[a], kT) += cross;
-      H(kT, kT) += e * (e - 1) * powT(T, e - 2) * r[a] * d[a];
+      H(kT, kT) += e * (e - 1) * powT(e - 2) * r[a] * d[a];
     }
   };
   curvatureInT(g_theta, 0, kTheta, dth);
@@ -161,11 +181,11 @@ void MsProblem::segmentHessian(const double* x, int k, double sigma, const doubl
       for (int b = 0; b < 6; ++b) {
         const int e = kPowerOfT[a] + kPowerOfT[b] - 5;
         const double q = w * qh.jerk_Q(a, b);
-        H(idx[a], idx[b]) += 2.0 * q * powT(T, e);
-        const double cross = 2.0 * q * d[b] * e * powT(T, e - 1);
+        H(idx[a], idx[b]) += 2.0 * q * powT(e);
+        const double cross = 2.0 * q * d[b] * e * powT(e - 1);
         H(kT, idx[a]) += cross;
         H(idx[a], kT) += cross;
-        H(kT, kT) += q * d[a] * d[b] * e * (e - 1) * powT(T, e - 2);
+        H(kT, kT) += q * d[a] * d[b] * e * (e - 1) * powT(e - 2);
       }
   }
   Eigen::Map<Eigen::Matrix<double, 13, 13, Eigen::RowMajor>> out(block);
@@ -175,7 +195,6 @@ void MsProblem::segmentHessian(const double* x, int k, double sigma, const doubl
 void MsProblem::hessianValues(const double* x, double sigma, const double* lambda, double* values) const {
   Scratch& sc = *scratch_;
   double block[169];
-  Eigen::SelfAdjointEigenSolver<Mat13> eig;
   for (int k = 0; k < numSegments(); ++k) {
     const Segment& s = segments_[static_cast<std::size_t>(k)];
     evalSegment(x, k, sc.nodes.data());
@@ -189,15 +208,11 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
     segmentHessian(x, k, sigma, lambda, sc.nodes.data(), block);
     Mat13 H = Eigen::Map<const Eigen::Matrix<double, 13, 13, Eigen::RowMajor>>(block);
     H = 0.5 * (H + H.transpose()).eval();
-    if (config_.convex_hessian) {
-      // Each segment's block with its negative eigenvalues flipped (|λ|, as in saddle-free
-      // Newton): the sum is then positive semidefinite and Ipopt needs no inertia correction
-      // (one factorisation per iteration, no heavy damping of the step). Clipping them to 0
-      // instead stalls the spiral queries at the iteration limit.
-      eig.compute(H);
-      const Mat13 VL = eig.eigenvectors() * eig.eigenvalues().cwiseAbs().asDiagonal();
-      H = VL.lazyProduct(eig.eigenvectors().transpose());
-    }
+    // Each segment's block with its negative eigenvalues flipped (|λ|, as in saddle-free
+    // Newton): the sum is then positive semidefinite and Ipopt needs no inertia correction
+    // (one factorisation per iteration, no heavy damping of the step). Clipping them to 0
+    // instead stalls the spiral queries at the iteration limit.
+    if (config_.convex_hessian) flipNegativeEigenvalues(&H);
     double* v = values + s.hess_begin;
     for (int a = 0; a < 13; ++a)
       for (int b = 0; b <= a; ++b) *v++ = H(a, b);
