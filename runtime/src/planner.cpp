@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <time.h>
 
 #include "initial_guess.hpp"
 #include "ipopt_solve.hpp"
@@ -19,6 +20,13 @@ using Clock = std::chrono::steady_clock;
 
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+/// CPU time of the calling thread [ms].
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
 }
 
 Vec2 toPlane(const Plane& p, const Vec3& world) { return (p.world_from_plane.inverse() * world).head<2>(); }
@@ -120,6 +128,7 @@ PlanResult Planner::plan(const Query& q) const {
 
   // The plane parts as polylines in their planes' frames.
   t0 = Clock::now();
+  const double cpu0 = threadCpuMs();
   const SearchResult& sr = result.search;
   const std::size_t parts = sr.planes.size();
   if (sr.vertices.size() + 1 != parts) return fail(PlanStatus::kOptimizationFailed, "internal: search parts disagree");
@@ -174,6 +183,7 @@ PlanResult Planner::plan(const Query& q) const {
   from.guess = &guess;
   optimise(q, spec, from, &result);
   result.timings.optimize_ms = msSince(t0);
+  result.timings.optimize_cpu_ms = threadCpuMs() - cpu0;
   return result;
 }
 
@@ -188,6 +198,7 @@ PlanResult Planner::replan(const Query& q, const PlanResult& previous) const {
       !std::isfinite(q.start_omega_radps) || !absurdStartState(q, config_).empty() || Clock::now() > q.deadline)
     return plan(q);
   const auto t0 = Clock::now();
+  const double cpu0 = threadCpuMs();
   // Where the start lies on the previous trajectory: the nearest of its samples at 20 Hz, then
   // refined to 1 ms by golden-section search around it.
   const Trajectory& traj = previous.trajectory;
@@ -232,9 +243,11 @@ PlanResult Planner::replan(const Query& q, const PlanResult& previous) const {
   from.at = &at;
   optimise(q, spec, from, &result);
   result.timings.optimize_ms = msSince(t0);
+  result.timings.optimize_cpu_ms = threadCpuMs() - cpu0;
   if (result.status != PlanStatus::kOk && result.status != PlanStatus::kTimedOut) {
     PlanResult cold = plan(q);  // the shifted solution did not end ok: from scratch
     cold.timings.optimize_ms += result.timings.optimize_ms;
+    cold.timings.optimize_cpu_ms += result.timings.optimize_cpu_ms;
     return cold;
   }
   result.warm_started = true;

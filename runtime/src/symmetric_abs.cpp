@@ -119,10 +119,11 @@ void flipNegativeEigenvalues(Mat13* Hp) {
     H = VL.lazyProduct(eig.eigenvectors().transpose());
     return;
   }
-  for (int i = 0; i < neg; ++i) {
-    const Vec13 v = tri.matrixQ() * Y.col(i);
-    H.noalias() -= (2.0 * lambda[i] * v).lazyProduct(v.transpose());
-  }
+  // v = Q y for all of them at once (each Householder reflection applied to the block).
+  const Eigen::Matrix<double, 13, Eigen::Dynamic, 0, 13, kMostNegative> V = tri.matrixQ() * Y.leftCols(neg);
+  const Eigen::Matrix<double, 13, Eigen::Dynamic, 0, 13, kMostNegative> V2L =
+      V * (2.0 * lambda.head(neg)).asDiagonal();
+  H.noalias() -= V2L.lazyProduct(V.transpose());
 }
 
 }  // namespace planemap::runtime

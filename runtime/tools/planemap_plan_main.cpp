@@ -184,6 +184,7 @@ static int run(int argc, char** argv) {
                         {"locate_ms", r.timings.locate_ms},
                         {"search_ms", r.timings.search_ms},
                         {"optimize_ms", r.timings.optimize_ms},
+                        {"optimize_cpu_ms", r.timings.optimize_cpu_ms},
                         {"iterations", r.iterations},
                         {"segments", r.segments},
                         {"length_m", r.length_m},
@@ -200,8 +201,8 @@ static int run(int argc, char** argv) {
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("status: %s (%s)\n", rt::toString(r.status), r.message.c_str());
-    std::printf("timings: locate %.3f ms, search %.3f ms, optimise %.1f ms\n", r.timings.locate_ms, r.timings.search_ms,
-                r.timings.optimize_ms);
+    std::printf("timings: locate %.3f ms, search %.3f ms, optimise %.1f ms (%.1f ms CPU)\n", r.timings.locate_ms,
+                r.timings.search_ms, r.timings.optimize_ms, r.timings.optimize_cpu_ms);
     if (r.segments > 0)
       std::printf("ipopt: %d iterations, %d segments, %d variables, %d constraints; KKT systems: %d condensed, %d by MUMPS\n",
                   r.iterations, r.segments, r.variables, r.constraints, r.kkt.condensed_factorizations,

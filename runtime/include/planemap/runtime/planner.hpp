@@ -36,10 +36,13 @@ struct Query {
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
 
+/// Wall-clock time per stage [ms], and the optimisation's CPU time on the planning thread [ms]
+/// (which a loaded machine moves less than the wall clock).
 struct StageTimings {
   double locate_ms = 0.0;
   double search_ms = 0.0;
   double optimize_ms = 0.0;
+  double optimize_cpu_ms = 0.0;
 };
 
 struct WarmStart;  // the solution a replan starts from (runtime/src/warm_start.hpp)
