@@ -177,6 +177,76 @@ TEST(MsProblem, HessianMatchesFiniteDifferencesAndConvexifiedIsSemidefinite) {
   }
 }
 
+// The clearance rows' curvature term against its definition, (λ/d_s) ∇Iᵀ ∇²E ∇I at each row's
+// node. On E = a + q |p|² the stencil's second derivative is exactly 2q I (the bilinear field's
+// gradient at two points 2c cells apart differs by 2q times their distance), so the Hessian
+// with the term minus the one without must be Σ (λ_r/d_s) 2q (∇xᵀ∇x + ∇yᵀ∇y) over the rows'
+// dynamics variables; ∇x, ∇y (the node position's gradients) and the positions themselves come
+// from the same rows on the linear fields E = x and E = y, which bilinear interpolation holds
+// exactly.
+TEST(MsProblem, ClearanceCurvatureIsTheFieldsSecondDerivative) {
+  const double q = 0.08;
+  auto withField = [](Fixture* f, double a, double bx, double by, double qq) {
+    for (Plane& pl : f->map.planes) {
+      PlaneGrid& g = pl.grid;
+      g = linearGrid(a, bx, by);
+      for (int r = 0; r < g.rows; ++r)
+        for (int c = 0; c < g.cols; ++c) g.esdf_m[g.index(r, c)] += static_cast<float>(qq * g.cellCenter(r, c).squaredNorm());
+    }
+  };
+  Fixture fx, fy, fq0, fq2;
+  withField(&fx, 0.0, 1.0, 0.0, 0.0);
+  withField(&fy, 0.0, 0.0, 1.0, 0.0);
+  withField(&fq0, 0.5, 0.0, 0.0, q);
+  withField(&fq2, 0.5, 0.0, 0.0, q);
+  for (Fixture* f : {&fx, &fy, &fq0, &fq2}) f->config.convex_hessian = false;
+  fq0.config.esdf_curvature_stencil_cells = 0;
+  fq2.config.esdf_curvature_stencil_cells = 2;
+  const MsProblem px(fx.map, fx.spec, fx.limits, fx.config), py(fy.map, fy.spec, fy.limits, fy.config);
+  const MsProblem p0(fq0.map, fq0.spec, fq0.limits, fq0.config), p2(fq2.map, fq2.spec, fq2.limits, fq2.config);
+  const int m = px.numConstraints(), nnz = px.numJacobianNonzeros(), n = px.numVariables();
+  const double ds = fx.limits.safety_distance_m, step = 2 * 0.1;
+  std::vector<int> jr(static_cast<std::size_t>(nnz)), jc(jr.size());
+  px.jacobianStructure(jr.data(), jc.data());
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<double> u(0.2, 2.0);
+  int rows_used = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    const std::vector<double> x = randomPoint(px, &rng);
+    std::vector<double> gx(static_cast<std::size_t>(m)), gy(gx.size()), jx(static_cast<std::size_t>(nnz)), jy(jx.size());
+    px.constraints(x.data(), gx.data(), jx.data());
+    py.constraints(x.data(), gy.data(), jy.data());
+    std::vector<double> lambda(static_cast<std::size_t>(m), 0.0);
+    Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(n, n);
+    for (int r = 0; r < m; ++r) {
+      if (px.rowKind(r) != MsProblem::RowKind::kEsdf) continue;
+      const MsProblem::RowId id = px.rowId(r);
+      const Vec2 pos(gx[static_cast<std::size_t>(r)] * ds, gy[static_cast<std::size_t>(r)] * ds);
+      // Rows at node 0 (no integral) and rows whose stencil leaves the grid keep λ = 0.
+      if (id.node == 0 || pos.cwiseAbs().maxCoeff() > 5.0 - step - 0.1) continue;
+      const double l = u(rng);
+      lambda[static_cast<std::size_t>(r)] = l;
+      ++rows_used;
+      // The node position's gradient over the segment's dynamics variables (and nothing else).
+      const int k = id.segment;
+      auto dynamic = [&](int col) {
+        return (col >= px.knotVar(k, 0) && col <= px.knotVar(k + 1, 5)) || col == px.durationVar(k);
+      };
+      Eigen::VectorXd dx = Eigen::VectorXd::Zero(n), dy = Eigen::VectorXd::Zero(n);
+      for (int e = 0; e < nnz; ++e) {
+        if (jr[static_cast<std::size_t>(e)] != r || !dynamic(jc[static_cast<std::size_t>(e)])) continue;
+        dx[jc[static_cast<std::size_t>(e)]] += jx[static_cast<std::size_t>(e)] * ds;
+        dy[jc[static_cast<std::size_t>(e)]] += jy[static_cast<std::size_t>(e)] * ds;
+      }
+      expected += (l / ds) * 2.0 * q * (dx * dx.transpose() + dy * dy.transpose());
+    }
+    const Eigen::MatrixXd got = denseHessian(p2, x, 0.7, lambda) - denseHessian(p0, x, 0.7, lambda);
+    const double scale = std::max(1e-12, expected.cwiseAbs().maxCoeff());
+    EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-3 * scale) << "trial " << trial;
+  }
+  EXPECT_GT(rows_used, 10);
+}
+
 /// |H| by a full eigendecomposition, the reference for flipNegativeEigenvalues.
 Eigen::MatrixXd absByEigendecomposition(const Eigen::MatrixXd& H) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);

@@ -10,7 +10,7 @@
 // them. The integral to node i is h Σ_{j ≤ i} w_ij Q_j with h = T/(3N), Simpson's weights w and
 // the integrand Q = v (cos, sin)(θ − Δθ); the shooting rows are linear in it and the clearance
 // rows are taken linear in it too (the ESDF's own gradient held at x: the bilinear field's
-// curvature jumps between cells). Writing K_j = Σ_i w_ij ∂L/∂I_i, that part of L is
+// curvature jumps between cells; the field's smoothed curvature is added apart, below). Writing K_j = Σ_i w_ij ∂L/∂I_i, that part of L is
 // h Σ_j K_j·Q_j: it gives C its integrand curvature, ∂L/∂θ and ∂L/∂v their first-order terms,
 // and (h' = 1/(3N)) the T row and column Σ_j K_j·∇Q_j. The start and end positions enter every
 // row linearly with a constant gradient, so their rows and columns are zero and the block is the
@@ -149,6 +149,36 @@ void MsProblem::segmentHessian(const double* x, int k, double sigma, const doubl
     }
   H.row(kT) += u.transpose();
   H.col(kT) += u;
+  // The clearance rows' own curvature: (λ/d_s) ∇Iᵀ ∇²E ∇I at each of their nodes, with ∇²E the
+  // field's second derivative by central differences of its gradient over ±c cells (c =
+  // esdf_curvature_stencil_cells). The bilinear field itself is flat within a cell and kinks at
+  // its edges, so a stencil of one cell sees the kinks and not the field's shape; without the
+  // term at all, the quadratic model of a row next to a wall's corner or a flight's end is a
+  // plane, and Ipopt took full steps 0.2 m into a wall (random building 8, s3_to_s5: 500
+  // iterations; 33 with it). Only the dynamics variables' part: the free start position's rows
+  // and columns stay out of the structure (their curvature would be the same ∇²E).
+  if (config_.esdf_curvature_stencil_cells > 0) {
+    const PlaneGrid& grid = map_.planes[static_cast<std::size_t>(s.plane)].grid;
+    const Vec2 start = evalPos(s.start, x);
+    const double step = config_.esdf_curvature_stencil_cells * grid.resolution_m;
+    for (int r = s.row_begin; r < s.row_end; ++r) {
+      const Row& row = rows_[static_cast<std::size_t>(r)];
+      if (row.kind != RowKind::kEsdf || row.node == 0 || lambda[r] == 0.0) continue;
+      const Vec2 p = start + nodes[row.node].integral;
+      Vec2 gxp, gxm, gyp, gym;
+      esdfBilinear(grid, p + Vec2(step, 0.0), &gxp);
+      esdfBilinear(grid, p - Vec2(step, 0.0), &gxm);
+      esdfBilinear(grid, p + Vec2(0.0, step), &gyp);
+      esdfBilinear(grid, p - Vec2(0.0, step), &gym);
+      Eigen::Matrix2d E2;
+      E2.col(0) = (gxp - gxm) / (2.0 * step);
+      E2.col(1) = (gyp - gym) / (2.0 * step);
+      E2 = (0.5 * (lambda[r] / limits_.safety_distance_m)) * (E2 + E2.transpose()).eval();
+      const Eigen::Matrix<double, 2, 13>& D = nodes[row.node].d_integral;
+      const Eigen::Matrix<double, 2, 13> E2D = E2 * D;
+      H.noalias() += D.transpose().lazyProduct(E2D);
+    }
+  }
   // The node quantities' own curvature in T: per channel and derivative order, the node rows
   // weighted by ∂L/∂q summed over the nodes.
   Vec6 dth, ds;

@@ -26,6 +26,8 @@ Status validatePlannerConfig(const PlannerConfig& c) {
   if (!(o.segment_length_m > 0)) return bad("optimizer.segment_length_m must be > 0");
   if (!(o.max_segment_length_m >= o.segment_length_m)) return bad("optimizer.max_segment_length_m must be >= segment_length_m");
   if (o.dynamics_node_stride < 1) return bad("optimizer.dynamics_node_stride must be >= 1");
+  if (o.esdf_curvature_stencil_cells < 0 || o.esdf_curvature_stencil_cells > 20)
+    return bad("optimizer.esdf_curvature_stencil_cells must be in [0, 20]");
   if (o.min_segments_per_plane < 1) return bad("optimizer.min_segments_per_plane must be >= 1");
   if (o.max_segments < 1 || o.max_segments > 1000000) return bad("optimizer.max_segments must be in 1 .. 1e6");
   if (o.simpson_intervals < 2 || o.simpson_intervals % 2 || o.simpson_intervals > kMaxSimpsonIntervals)

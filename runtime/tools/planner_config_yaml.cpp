@@ -77,6 +77,7 @@ const std::vector<Binding>& bindings() {
     PM_REAL("optimizer.tolerance", optimizer.tolerance, 1e-12, 1.0, "Ipopt tol");
     PM_REAL("optimizer.constraint_tolerance", optimizer.constraint_tolerance, 1e-12, 1.0, "Ipopt constr_viol_tol (shooting residuals in m)");
     PM_INT("optimizer.lbfgs_history", optimizer.lbfgs_history, 1, 100, "limited-memory Hessian history");
+    PM_INT("optimizer.esdf_curvature_stencil_cells", optimizer.esdf_curvature_stencil_cells, 0, 20, "the clearance rows' curvature in the Hessian: the ESDF's second derivative by central differences of its gradient over +- this many cells (the bilinear field kinks at every cell edge); 0: left out (the field taken as linear at each iterate)");
     PM_BOOL("optimizer.convex_hessian", optimizer.convex_hessian, "each segment's Hessian block with its negative eigenvalues flipped, so that Ipopt needs no inertia correction; false: the plain Hessian");
     PM_BOOL("optimizer.exact_hessian", optimizer.exact_hessian, "Newton steps with the analytic Hessian of the Lagrangian; false: limited-memory BFGS");
     PM_BOOL("optimizer.condensed_kkt", optimizer.condensed_kkt, "Ipopt's KKT systems condensed (slack and inequality rows eliminated) and factorised without pivoting in the trajectory's time order, MUMPS for any matrix where that fails; false: MUMPS for every system");
