@@ -126,12 +126,15 @@ TEST(RuntimePlan, BadQueriesGetAStatusAndAMessage) {
     loose.optimizer.clearance_margin_m = 0.0;
     loose.optimizer.simpson_intervals = 8;
     loose.optimizer.repair_tolerance = 1.0;
-    // With the clearance rows' curvature in the Hessian this config does not converge at all
-    // (500 iterations, the last iterate inside the top level's wall): not ok either, and named.
-    const PlanResult curved = Planner(ml.map, loose).plan(queryOf(ml.scene.queries.front()));
+    // With the clearance rows' curvature in the Hessian (optimizer.esdf_curvature_stencil_cells
+    // 2) this config does not converge at all (500 iterations, the last iterate inside the top
+    // level's wall): not ok either, and named.
+    PlannerConfig curved_config = loose;
+    curved_config.optimizer.esdf_curvature_stencil_cells = 2;
+    const PlanResult curved = Planner(ml.map, curved_config).plan(queryOf(ml.scene.queries.front()));
     EXPECT_NE(curved.status, PlanStatus::kOk) << curved.message;
     EXPECT_FALSE(curved.message.empty());
-    // Without it, it converges and cuts the corner between the nodes.
+    // Without it (the default), it converges and cuts the corner between the nodes.
     loose.optimizer.esdf_curvature_stencil_cells = 0;
     const PlanResult v = Planner(ml.map, loose).plan(queryOf(ml.scene.queries.front()));
     EXPECT_EQ(v.status, PlanStatus::kConstraintViolated) << v.message;

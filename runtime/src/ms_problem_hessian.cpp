@@ -155,7 +155,8 @@ void MsProblem::segmentHessian(const double* x, int k, double sigma, const doubl
   // its edges, so a stencil of one cell sees the kinks and not the field's shape; without the
   // term at all, the quadratic model of a row next to a wall's corner or a flight's end is a
   // plane, and Ipopt took full steps 0.2 m into a wall (random building 8, s3_to_s5: 500
-  // iterations; 33 with it). Only the dynamics variables' part: the free start position's rows
+  // iterations; 34 with it; off by default, as it costs iterations on other routes: docs/runtime.md).
+  // Only the dynamics variables' part: the free start position's rows
   // and columns stay out of the structure (their curvature would be the same ∇²E).
   if (config_.esdf_curvature_stencil_cells > 0) {
     const PlaneGrid& grid = map_.planes[static_cast<std::size_t>(s.plane)].grid;

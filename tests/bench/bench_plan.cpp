@@ -206,6 +206,7 @@ int main(int argc, char** argv) {
       {"plain Hessian (indefinite; Ipopt corrects its inertia)", [](rt::PlannerConfig* c) { c->optimizer.convex_hessian = false; }},
       {"limited-memory BFGS Hessian", [](rt::PlannerConfig* c) { c->optimizer.exact_hessian = false; }},
       {"no repair solve", [](rt::PlannerConfig* c) { c->optimizer.repair_tolerance = 1.0; }},
+      {"the clearance rows' curvature in the Hessian (the ESDF's second derivative over +-2 cells)", [](rt::PlannerConfig* c) { c->optimizer.esdf_curvature_stencil_cells = 2; }},
       {"8 Simpson intervals", [](rt::PlannerConfig* c) { c->optimizer.simpson_intervals = 8; }},
       {"dynamics rows at every node, 1 % margin", [](rt::PlannerConfig* c) { c->optimizer.dynamics_node_stride = 1; c->optimizer.constraint_margin = 0.01; }},
       {"segments of 3 m", [](rt::PlannerConfig* c) { c->optimizer.segment_length_m = 3.0; c->optimizer.max_segment_length_m = 4.0; }},

@@ -77,8 +77,9 @@ struct OptimizerConfig {
   double constraint_tolerance = 1e-5;   ///< Ipopt's constr_viol_tol [m, normalised constraints]
   /// The clearance rows' curvature in the Hessian: the ESDF's second derivative by central
   /// differences of its gradient over ± this many cells (the bilinear field kinks at every cell
-  /// edge); 0: left out, the field taken as linear at each iterate.
-  int esdf_curvature_stencil_cells = 2;
+  /// edge); 0 (the default): left out, the field taken as linear at each iterate. 2 plans more
+  /// random-building queries but takes more iterations on some routes (docs/runtime.md).
+  int esdf_curvature_stencil_cells = 0;
   bool convex_hessian = true;           ///< each segment's Hessian block with its negative eigenvalues flipped (positive semidefinite)
   bool exact_hessian = true;            ///< Newton steps with the analytic Hessian; false: Ipopt's limited-memory approximation
   int lbfgs_history = 6;                ///< limited-memory Hessian history
