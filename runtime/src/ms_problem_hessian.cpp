@@ -10,19 +10,19 @@
 // them. The integral to node i is h Σ_{j ≤ i} w_ij Q_j with h = T/(3N), Simpson's weights w and
 // the integrand Q = v (cos, sin)(θ − Δθ); the shooting rows are linear in it and the clearance
 // rows are taken linear in it too (the ESDF's own gradient held at x: the bilinear field's
-// curvature jumps between cells). Writing K_j = Σ_i w_ij ∂L/∂I_i, that part of L is
+// curvature jumps between cells; the field's smoothed curvature is added apart, below). Writing K_j = Σ_i w_ij ∂L/∂I_i, that part of L is
 // h Σ_j K_j·Q_j: it gives C its integrand curvature, ∂L/∂θ and ∂L/∂v their first-order terms,
 // and (h' = 1/(3N)) the T row and column Σ_j K_j·∇Q_j. The start and end positions enter every
 // row linearly with a constant gradient, so their rows and columns are zero and the block is the
 // dynamics variables'. The objective's jerk term w T⁻⁵ (S d)ᵀ Q (S d) = w Σ Q_ab d_a d_b T^(p_a+p_b−5)
 // is differentiated the same way.
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
 #include "ms_nodes.hpp"
 #include "planemap/runtime/esdf_lookup.hpp"
 #include "planemap/runtime/speed_limit.hpp"
+#include "planemap/runtime/symmetric_abs.hpp"
 #include "quintic_hermite.hpp"
 
 namespace planemap::runtime {
@@ -30,12 +30,21 @@ namespace {
 
 using Mat13 = Eigen::Matrix<double, 13, 13>;
 
-/// T^e for a small integer e.
-double powT(double T, int e) {
-  double r = 1.0;
-  for (int i = 0; i < std::abs(e); ++i) r *= T;
-  return e >= 0 ? r : 1.0 / r;
-}
+/// T^e for the small integers e the block needs (−7 .. 2), computed once per block.
+class PowersOfT {
+ public:
+  explicit PowersOfT(double T) {
+    p_[kZero] = 1.0;
+    for (int e = 1; e <= 2; ++e) p_[kZero + e] = p_[kZero + e - 1] * T;
+    const double inv = 1.0 / T;
+    for (int e = 1; e <= kZero; ++e) p_[kZero - e] = p_[kZero - e + 1] * inv;
+  }
+  double operator()(int e) const { return p_[kZero + e]; }
+
+ private:
+  static constexpr int kZero = 7;
+  double p_[kZero + 3];
+};
 
 }  // namespace
 
@@ -44,6 +53,7 @@ void MsProblem::segmentHessian(const double* x, int k, double sigma, const doubl
   const Segment& s = segments_[static_cast<std::size_t>(k)];
   const int N = config_.simpson_intervals;
   const double T = x[durationVar(k)], h = T / (3.0 * N);
+  const PowersOfT powT(T);
   const Vec2* frozen = scratch_->frozen.data();
   // Per node: the curvature C in (θ, v), the first derivatives of L in θ, ω, v, a, and K.
   constexpr int kNodes = kMaxSimpsonIntervals + 1;
@@ -119,16 +129,57 @@ void MsProblem::segmentHessian(const double* x, int k, double sigma, const doubl
   u /= 3.0 * N;
 
   Mat13 H = Mat13::Zero();
-  // Σ Jᵀ C J over the nodes, J = [∇θ; ∇v] (2×13).
-  Eigen::Matrix<double, 13, 2> J;
+  // Σ Jᵀ C J over the nodes, J = [∇θ; ∇v] (2×13). ∇θ is zero outside θ's data and T, ∇v outside
+  // s's data and T, and no row is curved in v alone (C₁₁ = 0: v enters the coupling rows
+  // linearly, the integrand as v times a function of θ), so per node the sum is
+  // C₀₀ aθ aθᵀ + C₀₁ (aθ avᵀ + av aθᵀ) over the 7 entries aθ, av of the two gradients.
+  constexpr int kThetaT[7] = {0, 1, 2, 6, 7, 8, kT}, kArcT[7] = {3, 4, 5, 9, 10, 11, kT};
+  Eigen::Matrix<double, 7, 7> Htt = Eigen::Matrix<double, 7, 7>::Zero(), Htv = Eigen::Matrix<double, 7, 7>::Zero();
   for (int j = 0; j <= N; ++j) {
-    J.col(0) = nodes[j].d_theta;
-    J.col(1) = nodes[j].d_v;
-    const Eigen::Matrix<double, 13, 2> JC = J * C[j];
-    H.noalias() += JC.lazyProduct(J.transpose());  // coefficient-wise: GEMM is slower at this size
+    Eigen::Matrix<double, 7, 1> at, av;
+    for (int a = 0; a < 7; ++a) at[a] = nodes[j].d_theta[kThetaT[a]], av[a] = nodes[j].d_v[kArcT[a]];
+    Htt.noalias() += (C[j](0, 0) * at).lazyProduct(at.transpose());  // coefficient-wise: GEMM is slower at this size
+    Htv.noalias() += (C[j](0, 1) * at).lazyProduct(av.transpose());
   }
+  for (int a = 0; a < 7; ++a)
+    for (int b = 0; b < 7; ++b) {
+      H(kThetaT[a], kThetaT[b]) += Htt(a, b);
+      H(kThetaT[a], kArcT[b]) += Htv(a, b);
+      H(kArcT[b], kThetaT[a]) += Htv(a, b);
+    }
   H.row(kT) += u.transpose();
   H.col(kT) += u;
+  // The clearance rows' own curvature: (λ/d_s) ∇Iᵀ ∇²E ∇I at each of their nodes, with ∇²E the
+  // field's second derivative by central differences of its gradient over ±c cells (c =
+  // esdf_curvature_stencil_cells). The bilinear field itself is flat within a cell and kinks at
+  // its edges, so a stencil of one cell sees the kinks and not the field's shape; without the
+  // term at all, the quadratic model of a row next to a wall's corner or a flight's end is a
+  // plane, and Ipopt took full steps 0.2 m into a wall (random building 8, s3_to_s5: 500
+  // iterations; 34 with it; off by default, as it costs iterations on other routes: docs/runtime.md).
+  // Only the dynamics variables' part: the free start position's rows
+  // and columns stay out of the structure (their curvature would be the same ∇²E).
+  if (config_.esdf_curvature_stencil_cells > 0) {
+    const PlaneGrid& grid = map_.planes[static_cast<std::size_t>(s.plane)].grid;
+    const Vec2 start = evalPos(s.start, x);
+    const double step = config_.esdf_curvature_stencil_cells * grid.resolution_m;
+    for (int r = s.row_begin; r < s.row_end; ++r) {
+      const Row& row = rows_[static_cast<std::size_t>(r)];
+      if (row.kind != RowKind::kEsdf || row.node == 0 || lambda[r] == 0.0) continue;
+      const Vec2 p = start + nodes[row.node].integral;
+      Vec2 gxp, gxm, gyp, gym;
+      esdfBilinear(grid, p + Vec2(step, 0.0), &gxp);
+      esdfBilinear(grid, p - Vec2(step, 0.0), &gxm);
+      esdfBilinear(grid, p + Vec2(0.0, step), &gyp);
+      esdfBilinear(grid, p - Vec2(0.0, step), &gym);
+      Eigen::Matrix2d E2;
+      E2.col(0) = (gxp - gxm) / (2.0 * step);
+      E2.col(1) = (gyp - gym) / (2.0 * step);
+      E2 = (0.5 * (lambda[r] / limits_.safety_distance_m)) * (E2 + E2.transpose()).eval();
+      const Eigen::Matrix<double, 2, 13>& D = nodes[row.node].d_integral;
+      const Eigen::Matrix<double, 2, 13> E2D = E2 * D;
+      H.noalias() += D.transpose().lazyProduct(E2D);
+    }
+  }
   // The node quantities' own curvature in T: per channel and derivative order, the node rows
   // weighted by ∂L/∂q summed over the nodes.
   Vec6 dth, ds;
@@ -141,10 +192,10 @@ void MsProblem::segmentHessian(const double* x, int k, double sigma, const doubl
     for (int j = 0; j <= N; ++j) r += weight[j] * node_rows_[static_cast<std::size_t>(3 * j + m)];
     for (int a = 0; a < 6; ++a) {
       const int e = kPowerOfT[a] - m;
-      const double cross = e * powT(T, e - 1) * r[a];
+      const double cross = e * powT(e - 1) * r[a];
       H(kT, idx[a]) += cross;
       H(idx[a], kT) += cross;
-      H(kT, kT) += e * (e - 1) * powT(T, e - 2) * r[a] * d[a];
+      H(kT, kT) += e * (e - 1) * powT(e - 2) * r[a] * d[a];
     }
   };
   curvatureInT(g_theta, 0, kTheta, dth);
@@ -161,11 +212,11 @@ void MsProblem::segmentHessian(const double* x, int k, double sigma, const doubl
       for (int b = 0; b < 6; ++b) {
         const int e = kPowerOfT[a] + kPowerOfT[b] - 5;
         const double q = w * qh.jerk_Q(a, b);
-        H(idx[a], idx[b]) += 2.0 * q * powT(T, e);
-        const double cross = 2.0 * q * d[b] * e * powT(T, e - 1);
+        H(idx[a], idx[b]) += 2.0 * q * powT(e);
+        const double cross = 2.0 * q * d[b] * e * powT(e - 1);
         H(kT, idx[a]) += cross;
         H(idx[a], kT) += cross;
-        H(kT, kT) += q * d[a] * d[b] * e * (e - 1) * powT(T, e - 2);
+        H(kT, kT) += q * d[a] * d[b] * e * (e - 1) * powT(e - 2);
       }
   }
   Eigen::Map<Eigen::Matrix<double, 13, 13, Eigen::RowMajor>> out(block);
@@ -175,7 +226,6 @@ void MsProblem::segmentHessian(const double* x, int k, double sigma, const doubl
 void MsProblem::hessianValues(const double* x, double sigma, const double* lambda, double* values) const {
   Scratch& sc = *scratch_;
   double block[169];
-  Eigen::SelfAdjointEigenSolver<Mat13> eig;
   for (int k = 0; k < numSegments(); ++k) {
     const Segment& s = segments_[static_cast<std::size_t>(k)];
     evalSegment(x, k, sc.nodes.data());
@@ -189,15 +239,11 @@ void MsProblem::hessianValues(const double* x, double sigma, const double* lambd
     segmentHessian(x, k, sigma, lambda, sc.nodes.data(), block);
     Mat13 H = Eigen::Map<const Eigen::Matrix<double, 13, 13, Eigen::RowMajor>>(block);
     H = 0.5 * (H + H.transpose()).eval();
-    if (config_.convex_hessian) {
-      // Each segment's block with its negative eigenvalues flipped (|λ|, as in saddle-free
-      // Newton): the sum is then positive semidefinite and Ipopt needs no inertia correction
-      // (one factorisation per iteration, no heavy damping of the step). Clipping them to 0
-      // instead stalls the spiral queries at the iteration limit.
-      eig.compute(H);
-      const Mat13 VL = eig.eigenvectors() * eig.eigenvalues().cwiseAbs().asDiagonal();
-      H = VL.lazyProduct(eig.eigenvectors().transpose());
-    }
+    // Each segment's block with its negative eigenvalues flipped (|λ|, as in saddle-free
+    // Newton): the sum is then positive semidefinite and Ipopt needs no inertia correction
+    // (one factorisation per iteration, no heavy damping of the step). Clipping them to 0
+    // instead stalls the spiral queries at the iteration limit.
+    if (config_.convex_hessian) flipNegativeEigenvalues(&H);
     double* v = values + s.hess_begin;
     for (int a = 0; a < 13; ++a)
       for (int b = 0; b <= a; ++b) *v++ = H(a, b);
