@@ -20,6 +20,9 @@ namespace {
 
 using CgalPoint = CGAL::Exact_predicates_inexact_constructions_kernel::Point_2;
 
+/// A line endpoint this close to a polygon's outline lies on it [m].
+constexpr double kOnOutlineM = 1e-6;
+
 /// Clips the 2D line p(t) = a + t*u against a convex CCW polygon grown outward by `grow`
 /// (every edge pushed out by it); false if it misses.
 bool clipLine(const Vec2List& poly, const Vec2& a, const Vec2& u, double grow, double* t0, double* t1) {
@@ -181,8 +184,10 @@ bool creaseConnection(const PlaneGeometry& A, const PlaneGeometry& B, const Conn
   double t0 = std::max(a0, b0), t1 = std::min(a1, b1);
   if (t1 - t0 < config.min_length_m) return false;
   double s0, s1, r0, r1;
-  if (!supportedRange(A.points2d, aa, ua, config.max_point_distance_m, t0, t1, &s0, &s1)) return false;
-  if (!supportedRange(B.points2d, ab, ub, config.max_point_distance_m, t0, t1, &r0, &r1)) return false;
+  // The stair's own points may lie that much farther from the line too (its polygon is their
+  // hull pushed out by the boundary stage's expansion).
+  if (!supportedRange(A.points2d, aa, ua, config.max_point_distance_m + grow_a, t0, t1, &s0, &s1)) return false;
+  if (!supportedRange(B.points2d, ab, ub, config.max_point_distance_m + grow_b, t0, t1, &r0, &r1)) return false;
   t0 = std::max({t0, s0, r0});
   t1 = std::min({t1, s1, r1});
   if (t1 - t0 < config.min_length_m) return false;
@@ -204,8 +209,19 @@ void reachConnectionLines(const std::vector<Connection>& connections, std::vecto
       bool outside = false;
       for (const Vec3& e : {c.endpoint0, c.endpoint1}) {
         const Vec2 q = (plane_from_world * e).head<2>();
-        outside = outside || !pointInPolygon(P.polygon, q);
-        pts.emplace_back(q.x(), q.y());
+        // On the polygon's outline within round-off counts as inside (a hull vertex a hair
+        // from an existing one would make a degenerate edge).
+        double to_outline = 1e300;
+        for (std::size_t v = 0; v < P.polygon.size(); ++v) {
+          const Vec2& p0 = P.polygon[v];
+          const Vec2 d = P.polygon[(v + 1) % P.polygon.size()] - p0;
+          const double s = std::clamp(d.dot(q - p0) / std::max(1e-300, d.squaredNorm()), 0.0, 1.0);
+          to_outline = std::min(to_outline, (p0 + s * d - q).norm());
+        }
+        if (!pointInPolygon(P.polygon, q) && to_outline > kOnOutlineM) {
+          outside = true;
+          pts.emplace_back(q.x(), q.y());
+        }
       }
       if (!outside) continue;
       std::vector<CgalPoint> hull;
