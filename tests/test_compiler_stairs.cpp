@@ -46,8 +46,8 @@ TEST(CompilerStairs, FlightsOfModerateDensityScansAreFoundAndJoined) {
               stairs_found, stairs_truth, connections_joined, connections_truth, false_joins);
   ASSERT_GE(buildings, 5) << "the seeds hold scans of moderate density";
   ASSERT_GE(stairs_truth, 20) << "the seeds hold flights";
-  // Floors just under the figures of the day the test was written (57 of 75 flights, 73 of 110
-  // connections, 13 false joins: mostly to map pieces with no truth plane), not the issue's
+  // Floors just under the figures of the day the test was written (56 of 75 flights, 69 of 110
+  // connections, 11 false joins: mostly to map pieces with no truth plane), not the issue's
   // targets.
   EXPECT_GE(stairs_found, 0.65 * stairs_truth);
   EXPECT_GE(connections_joined, 0.6 * connections_truth);

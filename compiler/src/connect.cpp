@@ -184,10 +184,13 @@ bool creaseConnection(const PlaneGeometry& A, const PlaneGeometry& B, const Conn
   double t0 = std::max(a0, b0), t1 = std::min(a1, b1);
   if (t1 - t0 < config.min_length_m) return false;
   double s0, s1, r0, r1;
-  // The stair's own points may lie that much farther from the line too (its polygon is their
-  // hull pushed out by the boundary stage's expansion).
-  if (!supportedRange(A.points2d, aa, ua, config.max_point_distance_m + grow_a, t0, t1, &s0, &s1)) return false;
-  if (!supportedRange(B.points2d, ab, ub, config.max_point_distance_m + grow_b, t0, t1, &r0, &r1)) return false;
+  // The stair's own points must still lie within max_point_distance_m of the line: its polygon
+  // is their hull pushed out by the boundary stage's expansion_m, so the reach that counts is
+  // at most max_point_distance_m - expansion_m (0.10 m at the defaults). Letting its points lie
+  // stair_reach_m farther too joined one more line on seeds 1-20 of the sweep but left random
+  // building 2's yard_to_s2 1.03 % inside d_s after the optimisation (a named failure, not ok).
+  if (!supportedRange(A.points2d, aa, ua, config.max_point_distance_m, t0, t1, &s0, &s1)) return false;
+  if (!supportedRange(B.points2d, ab, ub, config.max_point_distance_m, t0, t1, &r0, &r1)) return false;
   t0 = std::max({t0, s0, r0});
   t1 = std::min({t1, s1, r1});
   if (t1 - t0 < config.min_length_m) return false;

@@ -115,7 +115,7 @@ struct ConnectConfig {
   double min_length_m = 0.4;          ///< shorter connection lines are dropped [m]
   double max_stair_turn_deg = 30.0;   ///< two stair planes connect only if their ascents agree this well (pieces of one flight) [deg]
   double max_point_distance_m = 0.35; ///< a connection needs points of both planes this close to it [m]
-  double stair_reach_m = 0.35;        ///< a stair's line may lie this far beyond its polygon, and its points this much farther than max_point_distance_m from it (its plane runs through its risers' middles; its top and foot lines lie at the floor's edge, where its points end up to a tread short) [m]
+  double stair_reach_m = 0.35;        ///< a stair's line may lie this far beyond its polygon, while its points stay within max_point_distance_m of it (its plane runs through its risers' middles; its top and foot lines lie at the floor's edge, short of which its points end) [m]
   double seam_min_inclination_deg = 3.0; ///< two planes, one inclined at least this, that do not meet in a crease ...
   double seam_height_tol_m = 0.1;     ///< ... join along the seam where their points meet if their heights there agree this well [m]
 };
