@@ -7,28 +7,15 @@
 
 #include <Eigen/Dense>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <new>
 #include <random>
 
+#include "allocation_counter.hpp"
 #include "ms_fixture.hpp"
 #include "planemap/runtime/condensed_kkt.hpp"
 #include "planemap/runtime/ms_problem.hpp"
 
-// Every allocation in this test binary is counted, so a test can show that factorising and
-// solving allocate nothing after analyse(). The replaced operator new and delete are a matched
-// malloc/free pair; GCC 12 cannot see that through inlined allocators and warns.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace planemap::runtime {
 namespace {
@@ -208,7 +195,7 @@ TEST(CondensedKkt, FactorAndSolveAllocateNothing) {
       rc(static_cast<std::size_t>(k.m_c), -1.0), rd(static_cast<std::size_t>(k.m_d), 0.25);
   std::vector<double> x(rx.size()), sl(rs.size()), c(rc.size()), d(rd.size());
   std::uniform_real_distribution<double> e(-3.0, 3.0);
-  const long before = g_allocations.load();
+  const long before = planemap::testing::allocationCount();
   int factored = 0;
   for (int round = 0; round < 3; ++round) {
     for (double& v : s.d_x)
@@ -221,10 +208,10 @@ TEST(CondensedKkt, FactorAndSolveAllocateNothing) {
     kkt.solve(rx.data(), rs.data(), rc.data(), rd.data(), x.data(), sl.data(), c.data(), d.data());
     kkt.solve(x.data(), sl.data(), c.data(), d.data(), rx.data(), rs.data(), rc.data(), rd.data());
   }
-  EXPECT_EQ(g_allocations.load(), before) << "factor() or solve() allocated";
+  EXPECT_EQ(planemap::testing::allocationCount(), before) << "factor() or solve() allocated";
   EXPECT_EQ(factored, 3);
   // The counter does count: one vector, at least one allocation.
-  { std::vector<double> probe(16, 1.0); EXPECT_GT(g_allocations.load(), before); }
+  { std::vector<double> probe(16, 1.0); EXPECT_GT(planemap::testing::allocationCount(), before); }
 }
 
 // Near convergence the barrier diagonals span 16 orders of magnitude and the dense eigenvalues

@@ -5,12 +5,11 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <new>
 #include <random>
 
+#include "allocation_counter.hpp"
 #include "ms_fixture.hpp"
 #include "planemap/common/geometry.hpp"
 #include "planemap/runtime/esdf_lookup.hpp"
@@ -18,18 +17,6 @@
 #include "planemap/runtime/speed_limit.hpp"
 #include "planemap/runtime/symmetric_abs.hpp"
 
-// Every allocation in this test binary is counted, so a test can show that sampling a
-// trajectory allocates nothing. The replaced operator new and delete are a matched
-// malloc/free pair; GCC 12 cannot see that through inlined allocators and warns.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace planemap::runtime {
 namespace {
@@ -353,7 +340,7 @@ TEST(MsProblem, EvaluationsAllocateNothing) {
     double sink = p.objective(points[0].data(), grad.data());
     p.constraints(points[0].data(), g.data(), jac.data());
     p.hessianValues(points[0].data(), 1.0, lambda.data(), h.data());
-    const long before = g_allocations.load();
+    const long before = planemap::testing::allocationCount();
     for (const std::vector<double>& x : points) {
       sink += p.objective(x.data(), nullptr) + p.objective(x.data(), grad.data());
       p.constraints(x.data(), g.data(), jac.data());
@@ -361,7 +348,7 @@ TEST(MsProblem, EvaluationsAllocateNothing) {
       p.hessianValues(x.data(), 0.7, lambda.data(), h.data());
       sink += g[0] + jac[0] + h[0];
     }
-    EXPECT_EQ(g_allocations.load(), before) << "an evaluation allocated (convex_hessian " << convex << ")";
+    EXPECT_EQ(planemap::testing::allocationCount(), before) << "an evaluation allocated (convex_hessian " << convex << ")";
     EXPECT_TRUE(std::isfinite(sink));
   }
 }
@@ -412,13 +399,13 @@ TEST(Trajectory, SampleFindsTheRightSegmentAndAllocatesNothing) {
   // Outside [0, duration] the state is clamped to the ends.
   EXPECT_EQ(t.sample(-5.0).position, t.sample(0.0).position);
   EXPECT_EQ(t.sample(t.duration() + 5.0).position, t.sample(t.duration()).position);
-  const long before = g_allocations.load();
+  const long before = planemap::testing::allocationCount();
   double sink = 0.0;
   for (int i = 0; i < 10000; ++i) sink += t.sample(t.duration() * (i % 997) / 997.0).v;
-  EXPECT_EQ(g_allocations.load(), before) << "sample() allocated";
+  EXPECT_EQ(planemap::testing::allocationCount(), before) << "sample() allocated";
   EXPECT_TRUE(std::isfinite(sink));
   // The counter does count: one vector, at least one allocation.
-  { std::vector<double> probe(16, sink); EXPECT_GT(g_allocations.load(), before); }
+  { std::vector<double> probe(16, sink); EXPECT_GT(planemap::testing::allocationCount(), before); }
 }
 
 TEST(MsProblem, EsdfBilinearGradientAndExactness) {
