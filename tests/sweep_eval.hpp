@@ -38,6 +38,12 @@ struct BuildingResult {
   int map_planes = 0, map_planes_true = 0;
   /// The same per role: floor, landing, yard, platform, roof, stair, ramp.
   std::map<std::string, int> truth_by_role, found_by_role;
+  int truthOf(const std::string& role) const { return countOf(truth_by_role, role); }
+  int foundOf(const std::string& role) const { return countOf(found_by_role, role); }
+  static int countOf(const std::map<std::string, int>& by_role, const std::string& role) {
+    const auto it = by_role.find(role);
+    return it == by_role.end() ? 0 : it->second;
+  }
   // Connections a robot can cross between observed planes, found (a line within 0.15 m) and
   // joined in the graph (with a vertex); joins the truth does not have.
   int truth_connections = 0, connections_found = 0, connections_joined = 0, false_joins = 0;

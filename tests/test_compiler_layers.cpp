@@ -25,9 +25,7 @@ TEST(CompilerLayers, SparseScansKeepTheirFloorsLandingsAndPlatforms) {
     ASSERT_TRUE(r.compiled) << "seed " << seed;
     ++buildings;
     for (const char* role : {"floor", "landing", "platform", "yard"}) {
-      const auto t = r.truth_by_role.find(role);
-      const auto f = r.found_by_role.find(role);
-      const int nt = t == r.truth_by_role.end() ? 0 : t->second, nf = f == r.found_by_role.end() ? 0 : f->second;
+      const int nt = r.truthOf(role), nf = r.foundOf(role);
       level_truth += nt;
       level_found += nf;
       if (std::string(role) == "floor") floors_truth += nt, floors_found += nf;

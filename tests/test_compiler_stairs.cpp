@@ -30,9 +30,7 @@ TEST(CompilerStairs, FlightsOfModerateDensityScansAreFoundAndJoined) {
     const BuildingResult r = evaluateBuilding(seed, options);
     ASSERT_TRUE(r.compiled) << "seed " << seed;
     ++buildings;
-    const auto t = r.truth_by_role.find("stair");
-    const auto f = r.found_by_role.find("stair");
-    const int nt = t == r.truth_by_role.end() ? 0 : t->second, nf = f == r.found_by_role.end() ? 0 : f->second;
+    const int nt = r.truthOf("stair"), nf = r.foundOf("stair");
     stairs_truth += nt;
     stairs_found += nf;
     connections_truth += r.truth_connections;

@@ -216,10 +216,7 @@ void reachConnectionLines(const std::vector<Connection>& connections, std::vecto
         // from an existing one would make a degenerate edge).
         double to_outline = 1e300;
         for (std::size_t v = 0; v < P.polygon.size(); ++v) {
-          const Vec2& p0 = P.polygon[v];
-          const Vec2 d = P.polygon[(v + 1) % P.polygon.size()] - p0;
-          const double s = std::clamp(d.dot(q - p0) / std::max(1e-300, d.squaredNorm()), 0.0, 1.0);
-          to_outline = std::min(to_outline, (p0 + s * d - q).norm());
+          to_outline = std::min(to_outline, distanceToSegment(q, P.polygon[v], P.polygon[(v + 1) % P.polygon.size()]));
         }
         if (!pointInPolygon(P.polygon, q) && to_outline > kOnOutlineM) {
           outside = true;

@@ -40,18 +40,24 @@ Vec3 treadCentre(const AnalysedCloud& cloud, const Tread& tread) {
   return c / static_cast<double>(tread.indices.size());
 }
 
-/// The median number of points of the treads `slots` (the upper one of an even count).
-std::size_t medianTreadPoints(const std::vector<Tread>& treads, const std::vector<int>& slots) {
-  std::vector<std::size_t> sizes;
-  for (int t : slots) sizes.push_back(treads[static_cast<std::size_t>(t)].indices.size());
+/// The median of `sizes` (the upper one of an even count; 0 if empty).
+std::size_t medianOf(std::vector<std::size_t> sizes) {
+  if (sizes.empty()) return 0;
   std::nth_element(sizes.begin(), sizes.begin() + static_cast<long>(sizes.size() / 2), sizes.end());
   return sizes[sizes.size() / 2];
 }
 
-/// The median number of points per step of the treads `slots`: treads whose heights lie within
-/// half the least riser of each other are one step (region growing and noise split a tread of a
-/// sparse scan into patches side by side).
-std::size_t medianStepPoints(const std::vector<Tread>& treads, const std::vector<int>& slots, double min_riser_m) {
+/// The median number of points of the treads `slots`.
+std::size_t medianTreadPoints(const std::vector<Tread>& treads, const std::vector<int>& slots) {
+  std::vector<std::size_t> sizes;
+  for (int t : slots) sizes.push_back(treads[static_cast<std::size_t>(t)].indices.size());
+  return medianOf(std::move(sizes));
+}
+
+/// The points of each step of the treads `slots`, from the lowest: treads whose heights lie
+/// within half the least riser of each other are one step (region growing and noise split a
+/// tread of a sparse scan into patches side by side).
+std::vector<std::size_t> stepPoints(const std::vector<Tread>& treads, const std::vector<int>& slots, double min_riser_m) {
   std::vector<std::pair<double, std::size_t>> by_height;
   for (int t : slots) by_height.emplace_back(treads[static_cast<std::size_t>(t)].z, treads[static_cast<std::size_t>(t)].indices.size());
   std::sort(by_height.begin(), by_height.end());
@@ -60,9 +66,7 @@ std::size_t medianStepPoints(const std::vector<Tread>& treads, const std::vector
     if (k == 0 || by_height[k].first - by_height[k - 1].first > 0.5 * min_riser_m) steps.push_back(0);
     steps.back() += by_height[k].second;
   }
-  if (steps.empty()) return 0;
-  std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
-  return steps[steps.size() / 2];
+  return steps;
 }
 
 /// The normal of the plane through the centres of a flight's treads: their heights against
@@ -288,12 +292,7 @@ std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const 
   for (std::size_t t = 0; t < treads.size(); ++t) chains[sets.find(static_cast<int>(t))].push_back(static_cast<int>(t));
   std::vector<PlaneCandidate> flights;
   auto distinct_heights = [&](const std::vector<int>& slots) {
-    std::vector<double> zs;
-    for (int t : slots) zs.push_back(treads[static_cast<std::size_t>(t)].z);
-    std::sort(zs.begin(), zs.end());
-    int heights = zs.empty() ? 0 : 1;  // treads split by region growing share one height
-    for (std::size_t k = 1; k < zs.size(); ++k) heights += zs[k] - zs[k - 1] > config.min_riser_m / 2 ? 1 : 0;
-    return heights;
+    return static_cast<int>(stepPoints(treads, slots, config.min_riser_m).size());
   };
   for (const auto& [root, members] : chains) {
     std::vector<int> slots = besideTheFlightDropped(cloud, treads, members);
@@ -327,7 +326,7 @@ std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const 
     if (distinct_heights(slots) < config.min_treads) continue;
     // Noise on a slab and its underside forms level patches of a dozen points a riser apart;
     // a flight's steps hold many more, or on a sparse scan what a step's area holds.
-    if (static_cast<double>(medianStepPoints(treads, slots, config.min_riser_m)) < min_step_points) continue;
+    if (static_cast<double>(medianOf(stepPoints(treads, slots, config.min_riser_m))) < min_step_points) continue;
     std::sort(stair.indices.begin(), stair.indices.end());
     detail::fitPlane(cloud, &stair);
     stair.kind = PlaneKind::kStair;
