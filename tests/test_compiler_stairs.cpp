@@ -18,38 +18,61 @@
 namespace planemap::testing {
 namespace {
 
-TEST(CompilerStairs, FlightsOfModerateDensityScansAreFoundAndJoined) {
+/// Flights, connections and false joins summed over the random buildings among seeds `first`
+/// to `last` whose scan density lies in (lo, hi] points/m^2, each printed.
+struct StairSweep {
+  int buildings = 0, stairs_truth = 0, stairs_found = 0, connections_truth = 0, connections_joined = 0, false_joins = 0;
+};
+StairSweep sweepStairs(std::uint64_t first, std::uint64_t last, double lo, double hi) {
   SweepOptions options;
   options.plan = false;
-  int buildings = 0, stairs_truth = 0, stairs_found = 0, connections_truth = 0, connections_joined = 0;
-  int false_joins = 0;
-  for (std::uint64_t seed = 21; seed <= 45; ++seed) {
+  StairSweep t;
+  for (std::uint64_t seed = first; seed <= last; ++seed) {
     scenes::RandomBuilding b;
-    ASSERT_TRUE(scenes::generateRandomBuilding(seed, {}, &b).ok());
-    if (b.sample.density_per_m2 <= 30.0 || b.sample.density_per_m2 > 150.0) continue;
+    EXPECT_TRUE(scenes::generateRandomBuilding(seed, {}, &b).ok()) << "seed " << seed;
+    if (b.sample.density_per_m2 <= lo || b.sample.density_per_m2 > hi) continue;
     const BuildingResult r = evaluateBuilding(seed, options);
-    ASSERT_TRUE(r.compiled) << "seed " << seed;
-    ++buildings;
+    EXPECT_TRUE(r.compiled) << "seed " << seed;
+    ++t.buildings;
     const int nt = r.truthOf("stair"), nf = r.foundOf("stair");
-    stairs_truth += nt;
-    stairs_found += nf;
-    connections_truth += r.truth_connections;
-    connections_joined += r.connections_joined;
-    false_joins += r.false_joins;
-    std::printf("seed %llu (%.0f points/m^2): %d of %d flights, %d of %d connections joined, %d false joins\n",
+    t.stairs_truth += nt;
+    t.stairs_found += nf;
+    t.connections_truth += r.truth_connections;
+    t.connections_joined += r.connections_joined;
+    t.false_joins += r.false_joins;
+    std::printf("seed %llu (%.1f points/m^2): %d of %d flights, %d of %d connections joined, %d false joins\n",
                 static_cast<unsigned long long>(seed), b.sample.density_per_m2, nf, nt, r.connections_joined,
                 r.truth_connections, r.false_joins);
   }
-  std::printf("%d buildings at 30-150 points/m^2: flights %d of %d, connections %d of %d, false joins %d\n", buildings,
-              stairs_found, stairs_truth, connections_joined, connections_truth, false_joins);
-  ASSERT_GE(buildings, 5) << "the seeds hold scans of moderate density";
-  ASSERT_GE(stairs_truth, 20) << "the seeds hold flights";
+  std::printf("%d buildings at %.0f-%.0f points/m^2: flights %d of %d, connections %d of %d, false joins %d\n", t.buildings,
+              lo, hi, t.stairs_found, t.stairs_truth, t.connections_joined, t.connections_truth, t.false_joins);
+  return t;
+}
+
+TEST(CompilerStairs, FlightsOfModerateDensityScansAreFoundAndJoined) {
+  const StairSweep t = sweepStairs(21, 45, 30.0, 150.0);
+  ASSERT_GE(t.buildings, 5) << "the seeds hold scans of moderate density";
+  ASSERT_GE(t.stairs_truth, 20) << "the seeds hold flights";
   // Floors just under the figures of the day the test was written (56 of 75 flights, 69 of 110
   // connections, 11 false joins: mostly to map pieces with no truth plane), not the issue's
   // targets.
-  EXPECT_GE(stairs_found, 0.65 * stairs_truth);
-  EXPECT_GE(connections_joined, 0.6 * connections_truth);
-  EXPECT_LE(false_joins, 16);
+  EXPECT_GE(t.stairs_found, 0.65 * t.stairs_truth);
+  EXPECT_GE(t.connections_joined, 0.6 * t.connections_truth);
+  EXPECT_LE(t.false_joins, 16);
+}
+
+// Sparse scans: every random building among seeds 21 to 60 scanned at 5 to 30 points/m^2 (a
+// tread holds one to five points; the flights are found by their shape, recoverSparseFlights).
+TEST(CompilerStairs, FlightsOfSparseScansAreFoundByTheirShape) {
+  const StairSweep t = sweepStairs(21, 60, 5.0, 30.0);
+  ASSERT_GE(t.buildings, 5) << "the seeds hold sparse scans";
+  ASSERT_GE(t.stairs_truth, 20) << "the seeds hold flights";
+  // Floors under the figures of the day the test was written (14 buildings: 25 of 71 flights, 17
+  // of 100 connections, 2 false joins; before the shape stage 0 of 71, 12 of 100 and 1, measured on
+  // the ten of them that hold flights), not the targets.
+  EXPECT_GE(t.stairs_found, 0.3 * t.stairs_truth);
+  EXPECT_GE(t.connections_joined, 0.14 * t.connections_truth);
+  EXPECT_LE(t.false_joins, 5);
 }
 
 }  // namespace

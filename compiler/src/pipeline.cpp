@@ -93,6 +93,11 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
   timer.finish("layers", std::to_string(layers) + " level layers found among the clutter");
 
   timer.start();
+  const int sparse_flights = recoverSparseFlights(analysed, config.stairs, &planes);
+  report->stair_flights += sparse_flights;
+  timer.finish("shapes", std::to_string(sparse_flights) + " stair flights found by their shape among the clutter");
+
+  timer.start();
   const MergeCounts merged = mergePlanes(analysed, config.merge, config.classify, &planes);
   timer.finish("merge", std::to_string(merged.merged) + " merged, " + std::to_string(merged.dropped_undersides) +
                             " undersides dropped, " + std::to_string(planes.traversable.size()) + " traversable planes");

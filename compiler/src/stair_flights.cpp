@@ -15,6 +15,7 @@
 #include "planemap/compiler/stages.hpp"
 #include "plane_fit.hpp"
 #include "stair_chains.hpp"
+#include "stair_sawtooth.hpp"
 
 namespace planemap::compiler {
 namespace {
@@ -111,10 +112,9 @@ void absorbInBox(const AnalysedCloud& cloud, double margin_m, double band_m, Pla
   points->swap(rest);
 }
 
-/// Keeps the contiguous run of 0.1 m bins along `axis` around the fullest one whose counts
+/// Keeps the contiguous run of `bin` wide bins along `axis` around the fullest one whose counts
 /// reach `fraction` of it.
-void trimAlong(const AnalysedCloud& cloud, const Vec3& axis, double fraction, PlaneCandidate* p) {
-  const double bin = 0.1;
+void trimAlong(const AnalysedCloud& cloud, const Vec3& axis, double fraction, double bin, PlaneCandidate* p) {
   std::map<int, int> counts;
   for (int i : p->indices) {
     counts[cellIndex(axis.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>() - p->centroid), bin)]++;
@@ -138,17 +138,16 @@ void trimAlong(const AnalysedCloud& cloud, const Vec3& axis, double fraction, Pl
 
 /// Keeps the flight's own width: drops strips such as the edge of the slab a flight arrives
 /// at, which lie close to the flight's plane but run sideways.
-void trimLaterally(const AnalysedCloud& cloud, PlaneCandidate* p) {
+void trimLaterally(const AnalysedCloud& cloud, double bin, PlaneCandidate* p) {
   detail::fitPlane(cloud, p);
   const Vec3 ascent = ascentDirection(p->normal);
   if (ascent.isZero()) return;
-  trimAlong(cloud, p->normal.cross(ascent), 0.3, p);
+  trimAlong(cloud, p->normal.cross(ascent), 0.3, bin, p);
 }
 
-/// The points grouped into 3D-connected parts (points in the same or touching 0.1 m cells),
+/// The points grouped into 3D-connected parts (points in the same or touching cells of `cell`),
 /// each group in input order; groups ordered by their first point.
-std::vector<std::vector<int>> connectedGroups(const AnalysedCloud& cloud, const std::vector<int>& idx) {
-  const double cell = 0.1;
+std::vector<std::vector<int>> connectedGroups(const AnalysedCloud& cloud, const std::vector<int>& idx, double cell) {
   std::unordered_map<std::int64_t, std::vector<int>> cells;  // cell -> slots into idx
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const Point3f& q = cloud.points[static_cast<std::size_t>(idx[k])];
@@ -172,9 +171,9 @@ std::vector<std::vector<int>> connectedGroups(const AnalysedCloud& cloud, const 
 }
 
 /// Keeps the largest 3D-connected part of the points.
-void keepLargestComponent(const AnalysedCloud& cloud, std::vector<int>* idx) {
+void keepLargestComponent(const AnalysedCloud& cloud, double cell, std::vector<int>* idx) {
   if (idx->empty()) return;
-  std::vector<std::vector<int>> groups = connectedGroups(cloud, *idx);
+  std::vector<std::vector<int>> groups = connectedGroups(cloud, *idx, cell);
   std::size_t best = 0;
   for (std::size_t g = 1; g < groups.size(); ++g) {
     if (groups[g].size() > groups[best].size()) best = g;
@@ -183,42 +182,141 @@ void keepLargestComponent(const AnalysedCloud& cloud, std::vector<int>* idx) {
 }
 
 /// Fraction of the flight's bounding rectangle (ascent x lateral) that its points cover.
-double fillRatio(const AnalysedCloud& cloud, const PlaneCandidate& p) {
+double fillRatio(const AnalysedCloud& cloud, const PlaneCandidate& p, double area_cell) {
   const FlightBox box(cloud, p);
   if (!box.valid()) return 0.0;
-  return detail::projectedArea(cloud, p, kAreaCellM) / box.area();
+  return detail::projectedArea(cloud, p, area_cell) / box.area();
 }
+
+/// A flight's band about its plane: the sawtooth's height and some noise.
+double band_of(const StairConfig& config) { return 0.6 * config.max_riser_m; }
+/// Flights are inclined within these [deg].
+constexpr double kMinFlightDeg = 15.0;
+constexpr double kMaxFlightDeg = 50.0;
+/// A plane no larger than this lying wholly on a flight found by shape is part of it [m^2].
+constexpr double kMaxPieceOnFlightM2 = 3.0;
+
+/// Extends a flight found by shape along its ascent: clutter points within its width that lie
+/// on its staircase (within `tolerance_m` of it), taken from its ends outwards while no gap
+/// along the ascent is longer than one and a half steps. RANSAC leaves a flight's end in the
+/// pool of an earlier plane (through a slab edge and the flight's foot) and its fit stops there.
+void extendAlongTheStaircase(const AnalysedCloud& cloud, const std::vector<int>& pool, const std::vector<bool>& used,
+                             const PlaneCandidate& plane, const detail::SawtoothFit& fit, double tolerance_m,
+                             std::vector<int>* flight) {
+  const Vec3 ascent = ascentDirection(plane.normal), lateral = plane.normal.cross(ascent);
+  std::unordered_set<int> own(flight->begin(), flight->end());
+  double alo = 1e300, ahi = -1e300, llo = 1e300, lhi = -1e300;
+  for (int i : *flight) {
+    const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - plane.centroid;
+    alo = std::min(alo, ascent.dot(d)), ahi = std::max(ahi, ascent.dot(d));
+    llo = std::min(llo, lateral.dot(d)), lhi = std::max(lhi, lateral.dot(d));
+  }
+  const double step_m = std::hypot(fit.run_m, fit.rise_m), max_gap = 1.5 * step_m;
+  std::vector<std::pair<double, int>> below, above;  // (distance past the end, point)
+  for (int i : pool) {
+    if (used[static_cast<std::size_t>(i)] || own.count(i)) continue;
+    const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - plane.centroid;
+    const double a = ascent.dot(d), l = lateral.dot(d);
+    if (l < llo - 0.1 || l > lhi + 0.1 || (a >= alo && a <= ahi)) continue;
+    if (std::abs(detail::sawtoothResidual(fit, plane.inclination_rad, {a, plane.normal.dot(d)})) > tolerance_m) continue;
+    (a > ahi ? above : below).push_back({a > ahi ? a - ahi : alo - a, i});
+  }
+  for (auto* side : {&below, &above}) {
+    std::sort(side->begin(), side->end());
+    double reach = 0.0;
+    for (const auto& [dist, i] : *side) {
+      if (dist - reach > max_gap) break;
+      reach = std::max(reach, dist);
+      flight->push_back(i);
+    }
+  }
+}
+
+/// How stairsFromClutter looks: the defaults are those of a scan dense enough that a tread's
+/// points touch in 0.1 m cells; a sparse scan's (sparseClutterScale) grow with its spacing.
+struct ClutterScale {
+  double cell_m = 0.1;               ///< points in touching cells of this size are connected [m]
+  double area_cell_m = kAreaCellM;   ///< areas and fill are measured on cells of this size [m]
+  std::size_t min_points = 100;      ///< a flight holds at least this many points
+  double sample_radius_m = 0.0;      ///< > 0: RANSAC draws a plane's 2nd and 3rd point this close to its 1st [m]
+  int ransac_iterations = 300;
+  std::size_t max_count_points = 0; ///< > 0: RANSAC counts a hypothesis's inliers on at most this many of a group's points
+  double max_sawtooth_ratio = 0.0;   ///< > 0: a flight's points fit a staircase at most this fraction as badly as its plane (less for few points)
+  double full_fill = 1.0;            ///< the fill of a surface wholly seen (below 1 where cells hold a point or two)
+};
 
 /// Stair flights whose treads region growing could not separate (normals blend over short
 /// risers): connected clutter whose best plane is inclined like a stair and whose points
 /// scatter about it like a sawtooth. Returns the flights' points, refitted and trimmed.
 std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const StairConfig& config,
-                                              std::vector<int>* clutter) {
+                                              const ClutterScale& scale, std::vector<int>* clutter) {
   std::vector<PlaneCandidate> flights;
-  if (clutter->size() < 50) return flights;
-  const std::vector<std::vector<int>> groups = connectedGroups(cloud, *clutter);
+  if (clutter->size() < scale.min_points) return flights;
+  const std::vector<std::vector<int>> groups = connectedGroups(cloud, *clutter, scale.cell_m);
   std::vector<bool> used(cloud.points.size(), false);
   std::mt19937 rng(1);  // fixed seed: the same cloud gives the same map
   const double band = 0.6 * config.max_riser_m;
+  // RANSAC counts the points within this of a plane: on a sparse scan the sawtooth's own
+  // height, so that a plane between a flight and its underside counts fewer than the flight's.
+  const double count_band = scale.max_sawtooth_ratio > 0.0 ? 0.4 * config.max_riser_m : band;
   auto accept = [&](PlaneCandidate& p) {
     const double dz = detail::heightSpan(cloud, p.indices);
     const double incl = p.inclination_rad / kDeg;
-    if (p.indices.size() < 100 || incl < 15.0 || incl > 50.0) return false;
+    if (p.indices.size() < scale.min_points || incl < kMinFlightDeg || incl > kMaxFlightDeg) return false;
     if (dz < config.min_treads * config.min_riser_m + config.min_riser_m) return false;
     if (p.rms_m < 0.01 || p.rms_m > 0.5 * config.max_riser_m) return false;
-    if (detail::projectedArea(cloud, p, kAreaCellM) < config.min_flight_area_m2) return false;
-    if (fillRatio(cloud, p) < config.min_fill_ratio) return false;
+    if (detail::projectedArea(cloud, p, scale.area_cell_m) < config.min_flight_area_m2) return false;
+    if (fillRatio(cloud, p, scale.area_cell_m) < config.min_fill_ratio * scale.full_fill) return false;
+    if (scale.max_sawtooth_ratio > 0.0) {
+      const Vec3 ascent = ascentDirection(p.normal);
+      std::vector<detail::PlaneOffset> offsets;
+      offsets.reserve(p.indices.size());
+      for (int i : p.indices) {
+        const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - p.centroid;
+        offsets.push_back({ascent.dot(d), p.normal.dot(d)});
+      }
+      const detail::SawtoothFit fit = detail::fitSawtoothTilted(offsets, p.inclination_rad, config.min_riser_m, config.max_riser_m,
+                                                                0.15, config.max_tread_depth_m, 0.5 * band, 3.0 * kDeg, 1.0 * kDeg,
+                                                                0.02, 0.02, 200);
+      // Points scattered evenly over the band fit some staircase too, the better the fewer they
+      // are: of 25, 40, 60 and 100 such points the best fit's ratio fell to 0.51, 0.63, 0.67 and
+      // 0.74 (100 draws each); a flight's is about 0.45 at 1.6 cm noise, 0.6 at 2.8 cm.
+      const double n_fit = static_cast<double>(std::min<std::size_t>(offsets.size(), 200));
+      const double max_ratio = std::min(scale.max_sawtooth_ratio, 1.0 - 2.6 / std::sqrt(n_fit));
+      if (fit.ratio() > max_ratio) return false;
+      {  // as many steps as a flight has: a sawtooth of two or three teeth is a ledge or a sill
+        double lo = 1e300, hi = -1e300;
+        for (const detail::PlaneOffset& o : offsets) lo = std::min(lo, o.along), hi = std::max(hi, o.along);
+        const double step_m = std::hypot(fit.run_m, fit.rise_m);
+        if (hi - lo < (config.min_treads + 1) * step_m) return false;
+      }
+      // The flight is what lies on the staircase; the rest (a wall's strip, a rail) is clutter.
+      std::vector<int> on;
+      for (std::size_t k = 0; k < p.indices.size(); ++k) {
+        if (std::abs(detail::sawtoothResidual(fit, p.inclination_rad, offsets[k])) <= 0.5 * band) on.push_back(p.indices[k]);
+      }
+      if (on.size() < scale.min_points) return false;
+      extendAlongTheStaircase(cloud, *clutter, used, p, fit, 0.5 * band, &on);
+      p.indices.swap(on);
+      detail::fitPlane(cloud, &p);
+    }
     p.kind = PlaneKind::kStair;
     for (int i : p.indices) used[static_cast<std::size_t>(i)] = true;
     flights.push_back(p);
     return true;
   };
+  // Points near each point, for local sampling.
+  std::unordered_map<std::int64_t, std::vector<int>> near_cells;
+  const double near_cell = scale.sample_radius_m;
+  auto nearKey = [&](const Vec3& q) {
+    return cellKey(cellIndex(q.x(), near_cell), cellIndex(q.y(), near_cell), cellIndex(q.z(), near_cell));
+  };
   for (const std::vector<int>& group : groups) {
-    if (group.size() < 100) continue;
+    if (group.size() < scale.min_points) continue;
     {  // A group holding one flight: fit, trim what is far off (posts, rails), refit.
       PlaneCandidate p;
       p.indices = group;
-      for (int pass = 0; pass < 2 && p.indices.size() >= 100; ++pass) {
+      for (int pass = 0; pass < 2 && p.indices.size() >= scale.min_points; ++pass) {
         detail::fitPlane(cloud, &p);
         std::vector<int> near;
         for (int i : p.indices) {
@@ -226,8 +324,8 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
         }
         p.indices.swap(near);
       }
-      if (p.indices.size() >= 100) {
-        trimLaterally(cloud, &p);
+      if (p.indices.size() >= scale.min_points) {
+        trimLaterally(cloud, std::max(0.1, scale.cell_m), &p);
         detail::fitPlane(cloud, &p);
         if (accept(p)) continue;
       }
@@ -235,24 +333,66 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
     std::vector<int> remaining = group;
     // A group may hold several flights, their handrails and bits of floor: take the best
     // stair-like plane (RANSAC, inliers within the sawtooth's band), then look again.
-    for (int flight = 0; flight < 16 && remaining.size() >= 100; ++flight) {
+    for (int flight = 0; flight < 16 && remaining.size() >= scale.min_points; ++flight) {
+      if (near_cell > 0.0) {
+        near_cells.clear();
+        for (int i : remaining) near_cells[nearKey(cloud.points[static_cast<std::size_t>(i)].cast<double>())].push_back(i);
+      }
       std::uniform_int_distribution<std::size_t> pick(0, remaining.size() - 1);
+      auto pickNear = [&](const Vec3& a) -> int {
+        if (near_cell <= 0.0) return remaining[pick(rng)];
+        const int cx = cellIndex(a.x(), near_cell), cy = cellIndex(a.y(), near_cell), cz = cellIndex(a.z(), near_cell);
+        const int d = std::uniform_int_distribution<int>(0, 26)(rng);
+        const auto it = near_cells.find(cellKey(cx + d % 3 - 1, cy + (d / 3) % 3 - 1, cz + d / 9 - 1));
+        if (it == near_cells.end()) return -1;
+        return it->second[std::uniform_int_distribution<std::size_t>(0, it->second.size() - 1)(rng)];
+      };
+      // Hypotheses are counted on at most max_count_points of the points, evenly thinned.
+      const std::size_t count_stride =
+          scale.max_count_points > 0 ? std::max<std::size_t>(1, remaining.size() / scale.max_count_points) : 1;
       std::size_t best_count = 0;
       Vec3 best_n = Vec3::UnitZ(), best_c = Vec3::Zero();
-      for (int it = 0; it < 300; ++it) {
+      for (int it = 0; it < scale.ransac_iterations; ++it) {
         const Vec3 a = cloud.points[static_cast<std::size_t>(remaining[pick(rng)])].cast<double>();
-        const Vec3 b = cloud.points[static_cast<std::size_t>(remaining[pick(rng)])].cast<double>();
-        const Vec3 c = cloud.points[static_cast<std::size_t>(remaining[pick(rng)])].cast<double>();
+        const int jb = pickNear(a), jc = pickNear(a);
+        if (jb < 0 || jc < 0) continue;
+        const Vec3 b = cloud.points[static_cast<std::size_t>(jb)].cast<double>();
+        const Vec3 c = cloud.points[static_cast<std::size_t>(jc)].cast<double>();
         Vec3 n = (b - a).cross(c - a);
         if (n.norm() < 1e-6) continue;
         n.normalize();
         const double incl = inclinationRad(n) / kDeg;
-        if (incl < 15.0 || incl > 50.0) continue;
+        if (incl < kMinFlightDeg || incl > kMaxFlightDeg) continue;
         std::size_t count = 0;
-        for (int i : remaining) count += std::abs(n.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>() - a)) <= band ? 1 : 0;
+        for (std::size_t k = 0; k < remaining.size(); k += count_stride) {
+          count += std::abs(n.dot(cloud.points[static_cast<std::size_t>(remaining[k])].cast<double>() - a)) <= count_band ? 1 : 0;
+        }
         if (count > best_count) best_count = count, best_n = n, best_c = a;
       }
-      if (best_count < 100) break;
+      best_count *= count_stride;
+      if (best_count < scale.min_points) break;
+      if (scale.max_sawtooth_ratio > 0.0) {
+        // A flight's underside lies parallel below it, a band's width or so: a plane between
+        // the two counts as many points as the flight's own. Move to the fullest layer near
+        // the plane, a sawtooth's height thick (risers' height in the plane plus noise).
+        const double half = 0.4 * config.max_riser_m;
+        std::vector<double> offs;
+        for (int i : remaining) {
+          const double o = best_n.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>() - best_c);
+          if (std::abs(o) <= 2.0 * band + half) offs.push_back(o);
+        }
+        std::sort(offs.begin(), offs.end());
+        std::size_t lo = 0, best_lo = 0, best_hi = 0;
+        for (std::size_t hi = 0; hi < offs.size(); ++hi) {
+          while (offs[hi] - offs[lo] > 2.0 * half) ++lo;
+          if (hi + 1 - lo > best_hi - best_lo) best_lo = lo, best_hi = hi + 1;
+        }
+        if (best_hi > best_lo) {
+          double mean = 0.0;
+          for (std::size_t k = best_lo; k < best_hi; ++k) mean += offs[k];
+          best_c += best_n * (mean / static_cast<double>(best_hi - best_lo));
+        }
+      }
       std::vector<bool> taken_now(cloud.points.size(), false);
       for (int i : remaining) {  // the RANSAC inliers leave the pool whatever they turn out to be
         if (std::abs(best_n.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>() - best_c)) <= band) {
@@ -265,11 +405,11 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
         for (int i : remaining) {
           if (std::abs(best_n.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>() - best_c)) <= band) p.indices.push_back(i);
         }
-        if (p.indices.size() < 100) break;
-        keepLargestComponent(cloud, &p.indices);
-        if (p.indices.size() < 100) break;
-        trimLaterally(cloud, &p);
-        if (p.indices.size() < 100) break;
+        if (p.indices.size() < scale.min_points) break;
+        keepLargestComponent(cloud, scale.cell_m, &p.indices);
+        if (p.indices.size() < scale.min_points) break;
+        trimLaterally(cloud, std::max(0.1, scale.cell_m), &p);
+        if (p.indices.size() < scale.min_points) break;
         detail::fitPlane(cloud, &p);
         best_n = p.normal;
         best_c = p.centroid;
@@ -291,7 +431,6 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
   clutter->swap(rest);
   return flights;
 }
-
 
 }  // namespace
 
@@ -347,7 +486,7 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
   detail::removePointsOf(stairs, cloud.points.size(), &pool);
   for (PlaneCandidate& st : stairs) absorbInBox(cloud, 0.05, 0.6 * config.max_riser_m, &st, &pool);
   // 2. Stair-like planes in what is left.
-  for (PlaneCandidate& st : stairsFromClutter(cloud, config, &pool)) stairs.push_back(std::move(st));
+  for (PlaneCandidate& st : stairsFromClutter(cloud, config, ClutterScale{}, &pool)) stairs.push_back(std::move(st));
   {
     detail::removePointsOf(stairs, cloud.points.size(), &planes->clutter);
     std::vector<bool> used(cloud.points.size(), false);
@@ -422,6 +561,109 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
   }
   std::sort(planes->clutter.begin(), planes->clutter.end());
   return found;
+}
+
+int recoverSparseFlights(const AnalysedCloud& cloud, const StairConfig& config, ClassifiedPlanes* planes) {
+  const double spacing = detail::medianSpacing(cloud);
+  if (!(spacing > 0.0)) return 0;
+  // Density of a random scatter with this median nearest-neighbour spacing.
+  const double density = std::log(2.0) / (M_PI * spacing * spacing);
+  ClutterScale scale;
+  scale.cell_m = std::max(0.1, 2.0 * spacing);
+  scale.area_cell_m = std::max(kAreaCellM, 2.5 * spacing);
+  // A surface wholly seen at this density leaves a cell empty with probability exp(-points per cell).
+  scale.full_fill = 1.0 - std::exp(-density * scale.area_cell_m * scale.area_cell_m);
+  scale.min_points = static_cast<std::size_t>(std::clamp(1.5 * config.min_flight_area_m2 * density, 25.0, 100.0));
+  scale.sample_radius_m = 0.5;
+  scale.ransac_iterations = 600;
+  scale.max_count_points = 4000;
+  scale.max_sawtooth_ratio = 0.75;
+  // Inclined planes steeper than a ramp may be a flight that region growing took for a ramp
+  // (its sawtooth blurred into one smooth segment): their points join the search, and a plane
+  // that loses most of them to a flight is gone.
+  std::vector<int> pool = planes->clutter;
+  std::vector<std::size_t> steep;
+  for (std::size_t k = 0; k < planes->traversable.size(); ++k) {
+    const PlaneCandidate& p = planes->traversable[k];
+    if (p.kind != PlaneKind::kRamp || p.inclination_rad < kMinFlightDeg * kDeg || p.inclination_rad > kMaxFlightDeg * kDeg) continue;
+    if (!p.fixed_normal.isZero()) continue;  // a ramp piece fitted through a voxel map's terraces
+    steep.push_back(k);
+    pool.insert(pool.end(), p.indices.begin(), p.indices.end());
+  }
+  std::sort(pool.begin(), pool.end());
+  std::vector<PlaneCandidate> found = stairsFromClutter(cloud, config, scale, &pool);
+  std::vector<bool> in_flight(cloud.points.size(), false);
+  for (const PlaneCandidate& f : found) {
+    for (int i : f.indices) in_flight[static_cast<std::size_t>(i)] = true;
+  }
+  std::vector<bool> dissolved(planes->traversable.size(), false);
+  for (std::size_t k : steep) {
+    PlaneCandidate& p = planes->traversable[k];
+    std::vector<int> left;
+    for (int i : p.indices) {
+      if (!in_flight[static_cast<std::size_t>(i)]) left.push_back(i);
+    }
+    if (left.size() == p.indices.size()) continue;
+    if (2 * left.size() < p.indices.size()) {
+      dissolved[k] = true;
+    } else {
+      p.indices.swap(left);
+      detail::fitPlane(cloud, &p);
+    }
+  }
+  {  // the clutter: what is left of it and of the dissolved planes
+    std::vector<int> rest;
+    for (int i : planes->clutter) {
+      if (!in_flight[static_cast<std::size_t>(i)]) rest.push_back(i);
+    }
+    for (std::size_t k : steep) {
+      if (!dissolved[k]) continue;
+      for (int i : planes->traversable[k].indices) {
+        if (!in_flight[static_cast<std::size_t>(i)]) rest.push_back(i);
+      }
+    }
+    std::sort(rest.begin(), rest.end());
+    planes->clutter.swap(rest);
+  }
+  // Small level or inclined pieces partly on a flight (a few treads that made a segment or a
+  // layer with the edge of the landing or floor beside them) give the flight what lies in its
+  // box: left whole, they come between it and its landings. What is left of a piece stays a
+  // plane if it is most of it, else it is clutter again.
+  std::vector<bool> absorbed = dissolved;
+  for (PlaneCandidate& f : found) {
+    const FlightBox box(cloud, f);
+    if (!box.valid()) continue;
+    for (std::size_t k = 0; k < planes->traversable.size(); ++k) {
+      PlaneCandidate& p = planes->traversable[k];
+      if (absorbed[k] || p.kind == PlaneKind::kStair) continue;
+      if (detail::projectedArea(cloud, p, scale.area_cell_m) > kMaxPieceOnFlightM2) continue;
+      std::vector<int> on, off;
+      for (int i : p.indices) {
+        (box.contains(cloud.points[static_cast<std::size_t>(i)], 0.3, 0.1, band_of(config)) ? on : off).push_back(i);
+      }
+      if (10 * on.size() < 3 * p.indices.size()) continue;
+      f.indices.insert(f.indices.end(), on.begin(), on.end());
+      if (2 * off.size() < p.indices.size()) {
+        planes->clutter.insert(planes->clutter.end(), off.begin(), off.end());
+        absorbed[k] = true;
+      } else {
+        p.indices.swap(off);
+        detail::fitPlane(cloud, &p);
+      }
+    }
+  }
+  std::sort(planes->clutter.begin(), planes->clutter.end());
+  std::vector<PlaneCandidate> kept;
+  for (std::size_t k = 0; k < planes->traversable.size(); ++k) {
+    if (!absorbed[k]) kept.push_back(std::move(planes->traversable[k]));
+  }
+  planes->traversable.swap(kept);
+  for (PlaneCandidate& f : found) {
+    std::sort(f.indices.begin(), f.indices.end());
+    detail::fitPlane(cloud, &f);
+    planes->traversable.push_back(std::move(f));
+  }
+  return static_cast<int>(found.size());
 }
 
 }  // namespace planemap::compiler

@@ -61,6 +61,14 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& stairs,
 int recoverLevelLayers(const AnalysedCloud& cloud, const LayerConfig& config, const ClassifyConfig& classify,
                        ClassifiedPlanes* planes);
 
+/// Stair flights among the clutter left once the level layers are taken, by shape alone: on a
+/// sparse scan a tread holds a few points, so no step is seen, but a flight's points still lie
+/// in a band about an inclined plane and on a staircase's sawtooth within it. Connected
+/// clutter (cells twice the median spacing) whose plane is 15-50 deg, with the area and fill
+/// of `stairs` and whose offsets fit a staircase of its risers and treads at most 0.6 times as
+/// badly as the plane, becomes a stair plane. Returns the flights found.
+int recoverSparseFlights(const AnalysedCloud& cloud, const StairConfig& config, ClassifiedPlanes* planes);
+
 /// Merges coplanar adjacent traversable planes; then drops slab undersides (of two close
 /// parallel planes the lower, when the upper covers it). Returns planes merged and dropped.
 struct MergeCounts {
