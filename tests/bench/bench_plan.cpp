@@ -164,11 +164,51 @@ double seriesSpread(const std::vector<RouteRow>& rows) {
 
 const char* yesNo(bool met) { return met ? "met" : "**not met**"; }
 
+/// The warm-replan loop of the benchmark: the robot drives 0.1 s along the plan and replans from
+/// the state it reached, `cycles` times; the CPU and wall time and iterations of every replan.
+struct ReplanFigures {
+  std::vector<double> wall, cpu, iterations, duration;  ///< per replan; duration: the plan's [s]
+  int warm = 0, ok = 0;
+};
+
+ReplanFigures replanLoop(const rt::Planner& planner, const rt::Query& q, int cycles) {
+  ReplanFigures f;
+  rt::PlanResult current = planner.plan(q);
+  for (int i = 0; i < cycles && current.status == rt::PlanStatus::kOk; ++i) {
+    const rt::Query re = fromState(q, current.trajectory.sample(0.1));
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = threadCpuMs();
+    rt::PlanResult next = planner.replan(re, current);
+    f.cpu.push_back(threadCpuMs() - c0);
+    f.wall.push_back(wallMs(t0));
+    f.iterations.push_back(next.iterations);
+    f.duration.push_back(next.duration_s);
+    f.warm += next.warm_started;
+    f.ok += next.status == rt::PlanStatus::kOk;
+    current = std::move(next);
+  }
+  return f;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   const char* names[] = {"multilayer", "platform", "building", "planes", "spiral_stairs"};
+  // `planemap-bench-plan N replan`: only the warm-replan loop on multilayer low_to_high, N replans
+  // with a line each (for profiling them, e.g. under callgrind with --toggle-collect='*replan*').
+  if (argc > 2 && std::string(argv[2]) == "replan") {
+    Scene m;
+    if (!compileScene("multilayer", &m)) return 1;
+    const rt::Planner planner(m.map);
+    const ReplanFigures f = replanLoop(planner, queryOf(m.scene.queries.front()), repeats);
+    for (std::size_t i = 0; i < f.cpu.size(); ++i)
+      std::printf("replan %zu: %.0f iterations, %.2f ms CPU, %.2f ms wall, duration %.4f s\n", i, f.iterations[i], f.cpu[i],
+                  f.wall[i], f.duration[i]);
+    std::printf("%zu replans, %d ok, %d warm; median CPU %.2f ms, wall %.2f ms, iterations %.0f\n", f.cpu.size(), f.ok,
+                f.warm, median(f.cpu), median(f.wall), median(f.iterations));
+    return 0;
+  }
   std::printf("## Planning (`scripts/bench plan`)\n\n");
   std::printf("Every named query of every built-in scene (compiled at its default density with the default\n"
               "compiler config), planned %d times with the default planner config; times are medians\n"
@@ -287,22 +327,9 @@ int main(int argc, char** argv) {
   // A control loop at 10 Hz on multilayer low_to_high: drive 0.1 s along the plan, replan.
   std::printf("\n### Warm replanning at 10 Hz (multilayer/low_to_high)\n\n");
   const rt::Planner planner(multilayer.map);
-  rt::PlanResult current = planner.plan(q);
-  std::vector<double> replan_wall, replan_cpu, replan_it;
-  int warm = 0, replan_ok = 0;
-  const int cycles = 60;
-  for (int i = 0; i < cycles && current.status == rt::PlanStatus::kOk; ++i) {
-    const rt::Query re = fromState(q, current.trajectory.sample(0.1));
-    const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = threadCpuMs();
-    rt::PlanResult next = planner.replan(re, current);
-    replan_cpu.push_back(threadCpuMs() - c0);
-    replan_wall.push_back(wallMs(t0));
-    replan_it.push_back(next.iterations);
-    warm += next.warm_started;
-    replan_ok += next.status == rt::PlanStatus::kOk;
-    current = std::move(next);
-  }
+  const ReplanFigures rf = replanLoop(planner, q, 60);
+  const std::vector<double>&replan_wall = rf.wall, &replan_cpu = rf.cpu, &replan_it = rf.iterations;
+  const int warm = rf.warm, replan_ok = rf.ok;
   double it_sum = 0.0;
   for (double it : replan_it) it_sum += it;
   std::printf("The robot drives 0.1 s along the current plan and replans from the state it reached (`Planner::replan`,\n"
