@@ -7,6 +7,11 @@
 // (seed 10: s0/s1_corridor_to_room4, s2/s4_corridor_to_room2; seed 2: yard_to_s1, s0_to_s1,
 // s2_corridor_to_room0), and seed 10's yard_to_platform, whose start lies 0.293 m from a wall
 // (accepted: within endpoint_clearance_fraction of d_s), was constraint_violated at t = 0.
+// On random building 11 the door of s3_corridor_to_room0 is a gap between two obstacles offset
+// along the path: its cells beside the searched path keep 0.36 m normal to it, so the passage
+// was not taken as narrow, but the line joining the obstacles keeps at most 0.32 m, less than
+// d_s + margin; Ipopt stopped at 500 iterations. The room is now the least over lines turned
+// up to 45 degrees from the normal (initial_guess.cpp, roomAcross).
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -38,6 +43,10 @@ TEST(RuntimeNarrowPassage, DoorsKeepingExactlyTheSafetyDistancePlanOnBuilding10)
 
 TEST(RuntimeNarrowPassage, FlightsAndDoorsKeepingExactlyTheSafetyDistancePlanOnBuilding2) {
   expectEveryConnectedQueryPlans(2, 12);
+}
+
+TEST(RuntimeNarrowPassage, AGapCrossedAtASlantPlansOnBuilding11) {
+  expectEveryConnectedQueryPlans(11, 4);
 }
 
 }  // namespace

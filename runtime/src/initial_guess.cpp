@@ -23,16 +23,24 @@ struct Measured {
   std::vector<double> room;  ///< per sample: the clearance to be had across the path there (roomAcross)
 };
 
-/// The clearance to be had across the path at p (heading h): the largest ESDF on the segment
-/// `reach` to either side of it, normal to the path. A grid path hugging a corner at d_s has
-/// room beside it; at a door whose best cells keep d_s there is none.
+/// The clearance to be had across the path at p (heading h): the largest ESDF on a line `reach`
+/// to either side of it, the least over lines normal to the path and turned 30 and 45 degrees
+/// either way. A grid path hugging a corner at d_s has room beside it along all of them; at a
+/// door whose best cells keep d_s there is none, and between two obstacles offset along the path
+/// (a gap crossed at a slant) the line joining them has less than the normal one finds beside
+/// the path.
 double roomAcross(const PlaneGrid& grid, const Vec2& p, double h, double reach) {
-  const Vec2 n(-std::sin(h), std::cos(h));
   const int steps = std::max(1, static_cast<int>(std::ceil(reach / (0.1 * grid.resolution_m))));
-  double best = esdfBilinear(grid, p);
-  for (int i = 1; i <= steps; ++i)
-    for (double side : {-1.0, 1.0}) best = std::max(best, esdfBilinear(grid, p + side * (reach * i / steps) * n));
-  return best;
+  const double at_p = esdfBilinear(grid, p);
+  double least = 1e300;
+  for (double turn : {0.0, -0.5236, 0.5236, -0.7854, 0.7854}) {
+    const Vec2 n(-std::sin(h + turn), std::cos(h + turn));
+    double best = at_p;
+    for (int i = 1; i <= steps; ++i)
+      for (double side : {-1.0, 1.0}) best = std::max(best, esdfBilinear(grid, p + side * (reach * i / steps) * n));
+    least = std::min(least, best);
+  }
+  return least;
 }
 
 /// Travel counts in `narrow_length` instead where the path has less than `narrow_clearance`
