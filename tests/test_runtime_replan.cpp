@@ -114,6 +114,34 @@ TEST(RuntimeReplan, AControlLoopAtTenHertzConvergesInAFewIterations) {
   }
 }
 
+// A warm replan stops after warm_stall_iterations stalled feasible iterates (2), not the cold
+// solve's stall_iterations (3): along the route each replan takes fewer iterations than with 3
+// in total, none more, and gives the same trajectory to 0.5 % of its duration.
+TEST(RuntimeReplan, AWarmReplanStopsAfterItsOwnStallCount) {
+  const auto& c = compiledScene("multilayer");
+  PlannerConfig three;
+  three.optimizer.warm_stall_iterations = 3;
+  const Planner planner(c.map), planner3(c.map, three);
+  ASSERT_EQ(planner.config().optimizer.warm_stall_iterations, 2);
+  const Query q = queryOf(c.scene.queries.front());
+  const PlanResult first = planner.plan(q);
+  ASSERT_EQ(first.status, PlanStatus::kOk) << first.message;
+  int total2 = 0, total3 = 0;
+  for (double t : {0.1, 2.0, 5.0, 10.0, 20.0}) {
+    const Query re = fromState(q, first.trajectory.sample(t));
+    const PlanResult a = planner.replan(re, first), b = planner3.replan(re, first);
+    const std::string what = "from t = " + std::to_string(t);
+    ASSERT_TRUE(a.warm_started && b.warm_started) << what;
+    ASSERT_EQ(a.status, PlanStatus::kOk) << what << ": " << a.message;
+    ASSERT_EQ(b.status, PlanStatus::kOk) << what << ": " << b.message;
+    EXPECT_LE(a.iterations, b.iterations) << what;
+    EXPECT_NEAR(a.duration_s, b.duration_s, 0.005 * b.duration_s) << what;
+    total2 += a.iterations;
+    total3 += b.iterations;
+  }
+  EXPECT_LT(total2, total3);
+}
+
 TEST(RuntimeReplan, PlansAfreshWhenThePreviousSolutionDoesNotApply) {
   const auto& c = compiledScene("multilayer");
   const Planner planner(c.map);

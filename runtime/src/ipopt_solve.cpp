@@ -193,6 +193,10 @@ IpoptOutcome solveWithIpopt(const MsProblem& problem, const IpoptStart& start, c
     app->Options()->SetNumericValue("warm_start_slack_bound_frac", 1e-9);
     app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
     app->Options()->SetNumericValue("mu_init", config.warm_mu_init);
+    // It starts from a converged solution: two stalled feasible iterates in a row show that it
+    // has settled (the third that a cold solve waits for was the replan's median iteration, and
+    // 1 in 4 of its instructions on multilayer low_to_high; docs/runtime.md).
+    app->Options()->SetIntegerValue("acceptable_iter", config.warm_stall_iterations);
   }
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.message = "Ipopt did not initialise";

@@ -56,6 +56,7 @@ Status validatePlannerConfig(const PlannerConfig& c) {
   if (!(o.tolerance > 0 && o.constraint_tolerance > 0)) return bad("optimizer tolerances must be > 0");
   if (o.lbfgs_history < 1) return bad("optimizer.lbfgs_history must be >= 1");
   if (!(o.warm_mu_init > 0)) return bad("optimizer.warm_mu_init must be > 0");
+  if (o.warm_stall_iterations < 1) return bad("optimizer.warm_stall_iterations must be >= 1");
   if (!(o.replan_max_offset_m >= 0 && o.replan_max_yaw_offset_rad >= 0)) return bad("optimizer replan offsets must be >= 0");
   if (!(c.locate.above_tolerance_m >= 0 && c.locate.below_tolerance_m >= 0)) return bad("locate tolerances must be >= 0");
   return Status::Ok();

@@ -200,7 +200,10 @@ int main(int argc, char** argv) {
   if (argc > 2 && std::string(argv[2]) == "replan") {
     Scene m;
     if (!compileScene("multilayer", &m)) return 1;
-    const rt::Planner planner(m.map);
+    // argv[3], if given: optimizer.warm_stall_iterations.
+    rt::PlannerConfig c;
+    if (argc > 3) c.optimizer.warm_stall_iterations = std::max(1, std::atoi(argv[3]));
+    const rt::Planner planner(m.map, c);
     const ReplanFigures f = replanLoop(planner, queryOf(m.scene.queries.front()), repeats);
     for (std::size_t i = 0; i < f.cpu.size(); ++i)
       std::printf("replan %zu: %.0f iterations, %.2f ms CPU, %.2f ms wall, duration %.4f s\n", i, f.iterations[i], f.cpu[i],

@@ -89,6 +89,7 @@ struct OptimizerConfig {
                                         ///< fails the factorisation (MUMPS takes that matrix)
   bool print_ipopt = false;             ///< Ipopt's own log on stdout
   double warm_mu_init = 1e-5;           ///< a warm-started replan starts Ipopt's barrier here
+  int warm_stall_iterations = 2;        ///< ... and stops after this many feasible, stalled iterates in a row
   double replan_max_offset_m = 0.3;     ///< Planner::replan shifts the previous solution only when the start lies
                                         ///< this close to the previous trajectory (and on its plane) [m] ...
   double replan_max_yaw_offset_rad = 0.35;  ///< ... and heads this close to it [rad]; else it plans afresh
