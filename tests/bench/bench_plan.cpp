@@ -248,6 +248,7 @@ int main(int argc, char** argv) {
       {"default: analytic Hessian blocks with negative eigenvalues flipped, 16 Simpson intervals, dynamics rows at every 2nd node (every node if the 50 Hz check finds a limit crossed), 3 % margin", [](rt::PlannerConfig*) {}},
       {"plain Hessian (indefinite; Ipopt corrects its inertia)", [](rt::PlannerConfig* c) { c->optimizer.convex_hessian = false; }},
       {"limited-memory BFGS Hessian", [](rt::PlannerConfig* c) { c->optimizer.exact_hessian = false; }},
+      {"stop after 2 stalled feasible iterates in a row, not 3 (stall_iterations 2; random building 2's yard_to_s2 then ends 1.03 % inside d_s)", [](rt::PlannerConfig* c) { c->optimizer.stall_iterations = 2; }},
       {"no repair solve", [](rt::PlannerConfig* c) { c->optimizer.repair_tolerance = 1.0; }},
       {"the clearance rows' curvature in the Hessian (the ESDF's second derivative over +-2 cells)", [](rt::PlannerConfig* c) { c->optimizer.esdf_curvature_stencil_cells = 2; }},
       {"8 Simpson intervals", [](rt::PlannerConfig* c) { c->optimizer.simpson_intervals = 8; }},
@@ -333,13 +334,27 @@ int main(int argc, char** argv) {
   const ReplanFigures rf = replanLoop(planner, q, 60);
   const std::vector<double>&replan_wall = rf.wall, &replan_cpu = rf.cpu, &replan_it = rf.iterations;
   const int warm = rf.warm, replan_ok = rf.ok;
-  double it_sum = 0.0;
-  for (double it : replan_it) it_sum += it;
+  auto mean = [](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+  };
   std::printf("The robot drives 0.1 s along the current plan and replans from the state it reached (`Planner::replan`,\n"
-              "the previous solution shifted to the new start), %zu times in a row.\n\n", replan_wall.size());
-  std::printf("| replans | ok | warm-started | median wall [ms] | median CPU [ms] | iterations, median | iterations, mean |\n|---|---|---|---|---|---|---|\n");
-  std::printf("| %zu | %d | %d | %.2f | %.2f | %.0f | %.1f |\n", replan_wall.size(), replan_ok, warm, median(replan_wall),
-              median(replan_cpu), median(replan_it), replan_it.empty() ? 0.0 : it_sum / replan_it.size());
+              "the previous solution shifted to the new start), %zu times in a row; the default (a warm solve stops\n"
+              "after `warm_stall_iterations` = 2 stalled feasible iterates in a row) beside 3 (the cold solve's, and\n"
+              "the warm one's before), in the same run.\n\n",
+              replan_wall.size());
+  std::printf("| variant | replans | ok | warm-started | median wall [ms] | median CPU [ms] | mean CPU [ms] | iterations, median | iterations, mean |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| default (warm_stall_iterations 2) | %zu | %d | %d | %.2f | %.2f | %.2f | %.0f | %.1f |\n", replan_wall.size(), replan_ok,
+              warm, median(replan_wall), median(replan_cpu), mean(replan_cpu), median(replan_it), mean(replan_it));
+  {
+    rt::PlannerConfig c3;
+    c3.optimizer.warm_stall_iterations = 3;
+    const rt::Planner planner3(multilayer.map, c3);
+    const ReplanFigures f3 = replanLoop(planner3, q, 60);
+    std::printf("| warm_stall_iterations 3 | %zu | %d | %d | %.2f | %.2f | %.2f | %.0f | %.1f |\n", f3.wall.size(), f3.ok, f3.warm,
+                median(f3.wall), median(f3.cpu), mean(f3.cpu), median(f3.iterations), mean(f3.iterations));
+  }
 
   // Eight threads on one map against one: the same plans, serial and from 8 threads at once.
   std::printf("\n### Eight threads on one map\n\n");
