@@ -19,7 +19,8 @@ namespace {
 // 85.2 %, connection recall 48.6 %, 6 false joins, graph path 44.7 %, 127 of the 130 queries
 // with a graph path planned ok; with a flight's steps counted per height and scaled to the
 // scan's density, and stair lines reaching past a flight's polygon, 82.8 %, 87.5 %, 62.2 %, 5,
-// 53.6 %, 150 of 156. A floor sits just under its figure; the planned share has more
+// 53.6 %, 150 of 156; with a narrow passage's room taken across slanted lines too (issue 15,
+// fourth session: seed 11's slanted door) 152 of 156. A floor sits just under its figure; the planned share has more
 // room, since an optimisation near its iteration limit may end either way on another machine.
 constexpr double kPlaneRecallFloor = 0.81;
 constexpr double kPlanePrecisionFloor = 0.85;
