@@ -164,11 +164,54 @@ double seriesSpread(const std::vector<RouteRow>& rows) {
 
 const char* yesNo(bool met) { return met ? "met" : "**not met**"; }
 
+/// The warm-replan loop of the benchmark: the robot drives 0.1 s along the plan and replans from
+/// the state it reached, `cycles` times; the CPU and wall time and iterations of every replan.
+struct ReplanFigures {
+  std::vector<double> wall, cpu, iterations, duration;  ///< per replan; duration: the plan's [s]
+  int warm = 0, ok = 0;
+};
+
+ReplanFigures replanLoop(const rt::Planner& planner, const rt::Query& q, int cycles) {
+  ReplanFigures f;
+  rt::PlanResult current = planner.plan(q);
+  for (int i = 0; i < cycles && current.status == rt::PlanStatus::kOk; ++i) {
+    const rt::Query re = fromState(q, current.trajectory.sample(0.1));
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = threadCpuMs();
+    rt::PlanResult next = planner.replan(re, current);
+    f.cpu.push_back(threadCpuMs() - c0);
+    f.wall.push_back(wallMs(t0));
+    f.iterations.push_back(next.iterations);
+    f.duration.push_back(next.duration_s);
+    f.warm += next.warm_started;
+    f.ok += next.status == rt::PlanStatus::kOk;
+    current = std::move(next);
+  }
+  return f;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   const char* names[] = {"multilayer", "platform", "building", "planes", "spiral_stairs"};
+  // `planemap-bench-plan N replan`: only the warm-replan loop on multilayer low_to_high, N replans
+  // with a line each (for profiling them, e.g. under callgrind with --toggle-collect='*replan*').
+  if (argc > 2 && std::string(argv[2]) == "replan") {
+    Scene m;
+    if (!compileScene("multilayer", &m)) return 1;
+    // argv[3], if given: optimizer.warm_stall_iterations.
+    rt::PlannerConfig c;
+    if (argc > 3) c.optimizer.warm_stall_iterations = std::max(1, std::atoi(argv[3]));
+    const rt::Planner planner(m.map, c);
+    const ReplanFigures f = replanLoop(planner, queryOf(m.scene.queries.front()), repeats);
+    for (std::size_t i = 0; i < f.cpu.size(); ++i)
+      std::printf("replan %zu: %.0f iterations, %.2f ms CPU, %.2f ms wall, duration %.4f s\n", i, f.iterations[i], f.cpu[i],
+                  f.wall[i], f.duration[i]);
+    std::printf("%zu replans, %d ok, %d warm; median CPU %.2f ms, wall %.2f ms, iterations %.0f\n", f.cpu.size(), f.ok,
+                f.warm, median(f.cpu), median(f.wall), median(f.iterations));
+    return 0;
+  }
   std::printf("## Planning (`scripts/bench plan`)\n\n");
   std::printf("Every named query of every built-in scene (compiled at its default density with the default\n"
               "compiler config), planned %d times with the default planner config; times are medians\n"
@@ -205,6 +248,7 @@ int main(int argc, char** argv) {
       {"default: analytic Hessian blocks with negative eigenvalues flipped, 16 Simpson intervals, dynamics rows at every 2nd node (every node if the 50 Hz check finds a limit crossed), 3 % margin", [](rt::PlannerConfig*) {}},
       {"plain Hessian (indefinite; Ipopt corrects its inertia)", [](rt::PlannerConfig* c) { c->optimizer.convex_hessian = false; }},
       {"limited-memory BFGS Hessian", [](rt::PlannerConfig* c) { c->optimizer.exact_hessian = false; }},
+      {"stop after 2 stalled feasible iterates in a row, not 3 (stall_iterations 2; random building 2's yard_to_s2 then ends 1.03 % inside d_s)", [](rt::PlannerConfig* c) { c->optimizer.stall_iterations = 2; }},
       {"no repair solve", [](rt::PlannerConfig* c) { c->optimizer.repair_tolerance = 1.0; }},
       {"the clearance rows' curvature in the Hessian (the ESDF's second derivative over +-2 cells)", [](rt::PlannerConfig* c) { c->optimizer.esdf_curvature_stencil_cells = 2; }},
       {"8 Simpson intervals", [](rt::PlannerConfig* c) { c->optimizer.simpson_intervals = 8; }},
@@ -287,29 +331,30 @@ int main(int argc, char** argv) {
   // A control loop at 10 Hz on multilayer low_to_high: drive 0.1 s along the plan, replan.
   std::printf("\n### Warm replanning at 10 Hz (multilayer/low_to_high)\n\n");
   const rt::Planner planner(multilayer.map);
-  rt::PlanResult current = planner.plan(q);
-  std::vector<double> replan_wall, replan_cpu, replan_it;
-  int warm = 0, replan_ok = 0;
-  const int cycles = 60;
-  for (int i = 0; i < cycles && current.status == rt::PlanStatus::kOk; ++i) {
-    const rt::Query re = fromState(q, current.trajectory.sample(0.1));
-    const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = threadCpuMs();
-    rt::PlanResult next = planner.replan(re, current);
-    replan_cpu.push_back(threadCpuMs() - c0);
-    replan_wall.push_back(wallMs(t0));
-    replan_it.push_back(next.iterations);
-    warm += next.warm_started;
-    replan_ok += next.status == rt::PlanStatus::kOk;
-    current = std::move(next);
-  }
-  double it_sum = 0.0;
-  for (double it : replan_it) it_sum += it;
+  const ReplanFigures rf = replanLoop(planner, q, 60);
+  const std::vector<double>&replan_wall = rf.wall, &replan_cpu = rf.cpu, &replan_it = rf.iterations;
+  const int warm = rf.warm, replan_ok = rf.ok;
+  auto mean = [](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+  };
   std::printf("The robot drives 0.1 s along the current plan and replans from the state it reached (`Planner::replan`,\n"
-              "the previous solution shifted to the new start), %zu times in a row.\n\n", replan_wall.size());
-  std::printf("| replans | ok | warm-started | median wall [ms] | median CPU [ms] | iterations, median | iterations, mean |\n|---|---|---|---|---|---|---|\n");
-  std::printf("| %zu | %d | %d | %.2f | %.2f | %.0f | %.1f |\n", replan_wall.size(), replan_ok, warm, median(replan_wall),
-              median(replan_cpu), median(replan_it), replan_it.empty() ? 0.0 : it_sum / replan_it.size());
+              "the previous solution shifted to the new start), %zu times in a row; the default (a warm solve stops\n"
+              "after `warm_stall_iterations` = 2 stalled feasible iterates in a row) beside 3 (the cold solve's, and\n"
+              "the warm one's before), in the same run.\n\n",
+              replan_wall.size());
+  std::printf("| variant | replans | ok | warm-started | median wall [ms] | median CPU [ms] | mean CPU [ms] | iterations, median | iterations, mean |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| default (warm_stall_iterations 2) | %zu | %d | %d | %.2f | %.2f | %.2f | %.0f | %.1f |\n", replan_wall.size(), replan_ok,
+              warm, median(replan_wall), median(replan_cpu), mean(replan_cpu), median(replan_it), mean(replan_it));
+  {
+    rt::PlannerConfig c3;
+    c3.optimizer.warm_stall_iterations = 3;
+    const rt::Planner planner3(multilayer.map, c3);
+    const ReplanFigures f3 = replanLoop(planner3, q, 60);
+    std::printf("| warm_stall_iterations 3 | %zu | %d | %d | %.2f | %.2f | %.2f | %.0f | %.1f |\n", f3.wall.size(), f3.ok, f3.warm,
+                median(f3.wall), median(f3.cpu), mean(f3.cpu), median(f3.iterations), mean(f3.iterations));
+  }
 
   // Eight threads on one map against one: the same plans, serial and from 8 threads at once.
   std::printf("\n### Eight threads on one map\n\n");
