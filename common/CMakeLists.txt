@@ -12,6 +12,8 @@ planemap_add_library(common SOURCES
   src/map_read.cpp
   src/map_hdf5.cpp
   src/map_validate.cpp
+  src/map_hash.cpp
+  src/sha256.cpp
   src/geometry.cpp
   src/map_explain.cpp
   src/grid_search.cpp

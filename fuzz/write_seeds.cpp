@@ -1,5 +1,6 @@
 // Writes the map loader's seed corpus into the folder given: small valid maps (two planes, a
-// connection, vertices and an edge; one with empty tables; one uncompressed) by writeMap.
+// connection, vertices and an edge; one with empty tables; one uncompressed; one in format
+// 1.1) by writeMap.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -57,13 +58,16 @@ int main(int argc, char** argv) {
   empty.edges.clear();
   planemap::MapWriteConfig raw;
   raw.deflate_level = 0;
+  planemap::MapWriteConfig v1_1;  // the format before content hashes: HDF5's oldest file format
+  v1_1.format_minor = 1;
   const struct {
     const char* name;
     planemap::Map map;
     planemap::MapWriteConfig config;
   } seeds[] = {{"two_planes.pmap", seedMap(8, 12), {}},
                {"empty_tables.pmap", empty, {}},
-               {"uncompressed.pmap", seedMap(5, 7), raw}};
+               {"uncompressed.pmap", seedMap(5, 7), raw},
+               {"format_1_1.pmap", seedMap(8, 12), v1_1}};
   for (const auto& s : seeds) {
     const planemap::Status st = planemap::writeMap(s.map, dir + "/" + s.name, s.config);
     if (!st.ok()) {

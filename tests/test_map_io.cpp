@@ -5,8 +5,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <thread>
 #include <fstream>
 
 #include "planemap/common/map_io.hpp"
@@ -104,6 +106,8 @@ TEST_F(MapIoTest, EmptyTablesRoundTrip) {
 
 TEST_F(MapIoTest, SameMapGivesSameBytes) {
   const std::string second = dir_ + "/again.pmap";
+  // A second later: no object header (the root group's included) stores a time.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
   ASSERT_TRUE(writeMap(makeTestMap(), second).ok());
   EXPECT_EQ(testing::readFile(path_), testing::readFile(second));
 }
@@ -183,6 +187,7 @@ TEST_F(MapIoTest, FormatOneOneFieldsRoundTripAndOlderFilesLoad) {
   ASSERT_TRUE(writeMap(z_up, path_).ok());
   const hid_t f = openForEdit();
   ASSERT_GE(H5Adelete(f, "up"), 0);
+  ASSERT_GE(H5Adelete(f, "content_sha256"), 0);  // 1.2's
   ASSERT_GE(H5Ldelete(f, "/connections/status", H5P_DEFAULT), 0);
   const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
   const int version[2] = {1, 0};

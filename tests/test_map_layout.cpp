@@ -26,8 +26,8 @@ TEST(MapLayout, ShippedLayoutParses) {
     if (e.optional) optional.push_back(e.kind == LayoutKind::kAttribute ? e.path + ":" + e.name : e.path);
   }
   EXPECT_EQ(datasets, 13);
-  // What format 1.1 added, and only that, may be absent (a 1.0 file has none of it).
-  EXPECT_EQ(optional, (std::vector<std::string>{"/:up", "/connections/status"}));
+  // What formats 1.1 and 1.2 added, and only that, may be absent (a 1.0 file has none of it).
+  EXPECT_EQ(optional, (std::vector<std::string>{"/:up", "/:content_sha256", "/connections/status"}));
 }
 
 TEST(MapLayout, SpecDocumentsEveryEntryWithItsDtypeAndShape) {

@@ -181,16 +181,27 @@ void checkStorage(hid_t dataset, const std::string& path) {
   const int filters = H5Pget_nfilters(dcpl.id);
   if (filters < 0) failRead(StatusCode::kBadFormat, path + ": its filters cannot be read");
   bool deflate = false, fletcher = false;
+  int last = -1;  // the writer's pipeline: shuffle, deflate, Fletcher32, each at most once, in that order
   for (int i = 0; i < filters; ++i) {
     unsigned flags = 0, config = 0;
     std::size_t cd_count = 0;
     const H5Z_filter_t f = H5Pget_filter2(dcpl.id, static_cast<unsigned>(i), &flags, &cd_count, nullptr, 0, nullptr, &config);
-    if (f == H5Z_FILTER_DEFLATE) deflate = true;
-    else if (f == H5Z_FILTER_FLETCHER32) fletcher = true;
-    else if (f != H5Z_FILTER_SHUFFLE) {
+    int rank = -1;
+    if (f == H5Z_FILTER_SHUFFLE) rank = 0;
+    else if (f == H5Z_FILTER_DEFLATE) rank = 1, deflate = true;
+    else if (f == H5Z_FILTER_FLETCHER32) rank = 2, fletcher = true;
+    else {
       failRead(StatusCode::kBadFormat, path + " uses filter " + std::to_string(f) +
                                            "; a map uses only shuffle, deflate and Fletcher32 (no filter plugins)");
     }
+    // A second Fletcher32 after deflate would checksum the inflated bytes, which HDF5 1.10
+    // does past its buffer when they are fewer than 4 (a one-bit flip in a 1.1 map's filter
+    // message turned shuffle into Fletcher32: a segfault).
+    if (rank <= last) {
+      failRead(StatusCode::kBadFormat, path + ": filter " + std::to_string(f) + " is out of order or repeated; a map's "
+                                           "pipeline is shuffle, deflate, Fletcher32, each at most once, in that order");
+    }
+    last = rank;
   }
   const Hid space(H5Dget_space(dataset), H5Sclose);
   const hssize_t elements = H5Sget_simple_extent_npoints(space.id);

@@ -1,6 +1,9 @@
 // HDF5 writing of .pmap files (reading: map_read.cpp). With map_read.cpp and map_hdf5.cpp the
-// only translation units of planemap::common that include HDF5. Every dataset is chunked with shuffle + deflate + Fletcher32; object
-// modification times are not stored, so the same map gives the same bytes.
+// only translation units of planemap::common that include HDF5. Every dataset is chunked with
+// shuffle + deflate + Fletcher32; from format 1.2 the file is HDF5's latest format (checksums
+// on the superblock, object headers, attributes and chunk indices) and /:content_sha256 holds
+// the content hash. Object modification times are not stored, so the same map gives the
+// same bytes.
 #include "planemap/common/map_io.hpp"
 
 #include <H5Cpp.h>
@@ -83,7 +86,7 @@ void writeContents(H5::H5File& file, const Map& map, const MapWriteConfig& cfg) 
   H5::Group root = file.openGroup("/");
   writeStringAttr(root, "format", kFormatTag);
   {
-    const int version[2] = {kFormatVersionMajor, kFormatVersionMinor};
+    const int version[2] = {kFormatVersionMajor, cfg.format_minor};
     const hsize_t two = 2;
     H5::Attribute a = root.createAttribute("format_version", H5::PredType::STD_I32LE, H5::DataSpace(1, &two));
     a.write(H5::PredType::NATIVE_INT, version);
@@ -101,6 +104,9 @@ void writeContents(H5::H5File& file, const Map& map, const MapWriteConfig& cfg) 
     const hsize_t three = 3;
     H5::Attribute a = root.createAttribute("up", H5::PredType::IEEE_F64LE, H5::DataSpace(1, &three));
     a.write(H5::PredType::NATIVE_DOUBLE, map.meta.up.data());
+  }
+  if (cfg.format_minor >= kFirstHashedFormatMinor) {
+    writeStringAttr(root, "content_sha256", mapContentSha256(map, kFormatVersionMajor, cfg.format_minor));
   }
 
   H5::Group planes = createGroup(root, "planes");
@@ -208,6 +214,9 @@ Status writeMap(const Map& map, const std::string& path, const MapWriteConfig& c
   if (config.deflate_level < 0 || config.deflate_level > 9) {
     return Status(StatusCode::kInvalidArgument, "deflate_level must be in 0..9");
   }
+  if (config.format_minor != 1 && config.format_minor != kFormatVersionMinor) {
+    return Status(StatusCode::kInvalidArgument, "format_minor must be 1 or " + std::to_string(kFormatVersionMinor));
+  }
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
@@ -218,7 +227,15 @@ Status writeMap(const Map& map, const std::string& path, const MapWriteConfig& c
   const std::string tmp = path + ".tmp" + std::to_string(::getpid());
   H5::Exception::dontPrint();
   try {
-    H5::H5File file(tmp, H5F_ACC_TRUNC);
+    // Format 1.2: HDF5's latest file format (1.10's), whose metadata carries checksums. 1.1:
+    // the library's default, the oldest format, as earlier builds wrote it.
+    H5::FileAccPropList fapl;
+    if (config.format_minor >= kFirstHashedFormatMinor) fapl.setLibverBounds(H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+    // No times in the root group's object header either (the latest format's object headers
+    // store them): the same map gives the same bytes.
+    H5::FileCreatPropList fcpl;
+    H5Pset_obj_track_times(fcpl.getId(), 0);
+    H5::H5File file(tmp, H5F_ACC_TRUNC, fcpl, fapl);
     writeContents(file, map, config);
     file.close();
   } catch (const H5::Exception& e) {

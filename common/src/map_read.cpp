@@ -214,16 +214,40 @@ void readContents(hid_t file, hid_t lapl, const MapLimits& limits, Map* out) {
   if (root.id < 0) failRead(StatusCode::kBadFormat, "the root group cannot be opened");
   const std::string format = detail::readStringAttr(root.id, "/", "format", limits);
   if (format != kFormatTag) failRead(StatusCode::kBadFormat, "/:format is '" + format + "', expected 'planemap'");
+  int version[2] = {0, 0};
   {
     if (H5Aexists(root.id, "format_version") <= 0) failRead(StatusCode::kMissingData, "/:format_version is missing");
     const Hid a(H5Aopen(root.id, "format_version", H5P_DEFAULT), H5Aclose);
     detail::checkAttribute(a.id, "/:format_version", detail::AttrKind::kInt, false, {2}, limits);
-    int version[2] = {0, 0};
     if (H5Aread(a.id, H5T_NATIVE_INT, version) < 0) failRead(StatusCode::kIoError, "/:format_version cannot be read");
     if (version[0] != kFormatVersionMajor) {
       failRead(StatusCode::kUnsupportedVersion, "/:format_version is " + std::to_string(version[0]) + "." +
                                                     std::to_string(version[1]) + "; this build reads major version " +
                                                     std::to_string(kFormatVersionMajor));
+    }
+    if (version[1] < 0) failRead(StatusCode::kBadFormat, "/:format_version has a negative minor version");
+  }
+  // From 1.2 the metadata is checksummed: HDF5's latest file format (superblock 2 or later)
+  // and a content hash. A 1.0 or 1.1 file has neither and is read as before.
+  const bool hashed = version[1] >= kFirstHashedFormatMinor;
+  std::string stored_hash;
+  if (hashed) {
+    H5F_info2_t info;
+    if (H5Fget_info2(file, &info) < 0) failRead(StatusCode::kBadFormat, "its superblock cannot be read");
+    if (info.super.version < 2) {
+      failRead(StatusCode::kBadFormat, "a format 1." + std::to_string(version[1]) +
+                                           " map is written in HDF5's latest file format (superblock 2 or later, "
+                                           "with checksums); this file has superblock " +
+                                           std::to_string(info.super.version));
+    }
+    if (H5Aexists(root.id, "content_sha256") <= 0) {
+      failRead(StatusCode::kMissingData, "/:content_sha256 is missing (format 1.2 and later carry a content hash)");
+    }
+  }
+  if (H5Aexists(root.id, "content_sha256") > 0) {  // checked in any version once present
+    stored_hash = detail::readStringAttr(root.id, "/", "content_sha256", limits);
+    if (stored_hash.size() != 64 || stored_hash.find_first_not_of("0123456789abcdef") != std::string::npos) {
+      failRead(StatusCode::kBadFormat, "/:content_sha256 is not 64 lowercase hex digits");
     }
   }
   const std::string units = detail::readStringAttr(root.id, "/", "units", limits);
@@ -348,8 +372,19 @@ void readContents(hid_t file, hid_t lapl, const MapLimits& limits, Map* out) {
   read("/graph/edge_cost", H5T_NATIVE_DOUBLE, ecost.data(), ecost.size());
   for (std::size_t i = 0; i < ne; ++i) map.edges.push_back(GraphEdge{evert[2 * i], evert[2 * i + 1], eplane[i], ecost[i]});
 
+  // The content hash and the rules: a changed value may break a rule (that message says
+  // which, and that the hash does not match either) or keep them all (then the hash alone).
+  const bool changed = !stored_hash.empty() && mapContentSha256(map, version[0], version[1]) != stored_hash;
   const Status valid = validateMap(map, limits);
-  if (!valid.ok()) throw ReadFailure{valid};
+  if (!valid.ok()) {
+    if (!changed) throw ReadFailure{valid};
+    throw ReadFailure{Status(valid.code(), valid.message() + "; the content hash does not match either (the file "
+                                                             "changed after it was written)")};
+  }
+  if (changed) {
+    failRead(StatusCode::kChecksumFailed, "the contents do not match /:content_sha256 (the file was corrupted or "
+                                          "edited after it was written)");
+  }
   *out = std::move(map);
 }
 

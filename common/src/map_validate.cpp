@@ -143,6 +143,15 @@ Status validateMap(const Map& map, const MapLimits& limits) {
   if (!map.meta.up.allFinite() || std::abs(map.meta.up.norm() - 1.0) > 1e-6) {
     return fail(StatusCode::kOutOfRange, "/:up is not a unit vector");
   }
+  // One digest a line in /:input_sha256: an empty one or one holding a line break or a NUL
+  // would not read back as written (and the content hash would not match).
+  for (std::size_t i = 0; i < map.meta.input_sha256.size(); ++i) {
+    const std::string& s = map.meta.input_sha256[i];
+    if (s.empty() || s.find_first_of(std::string("\n\0", 2)) != std::string::npos) {
+      return fail(StatusCode::kBadFormat, "/:input_sha256 entry " + std::to_string(i) +
+                                              " is empty or holds a line break or NUL (one digest a line)");
+    }
+  }
   auto tooMany = [](const std::string& what, std::size_t n, long limit) {
     return fail(StatusCode::kOutOfRange, what + " has " + std::to_string(n) + " rows, above the limit of " + std::to_string(limit));
   };

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "planemap/common/map.hpp"
+#include "planemap/common/map_layout.hpp"
 #include "planemap/common/status.hpp"
 
 namespace planemap {
@@ -11,6 +12,11 @@ namespace planemap {
 struct MapWriteConfig {
   int deflate_level = 6;   ///< zlib level 0..9 for every dataset
   bool checksums = true;   ///< Fletcher32 per chunk (readers verify it)
+  /// Format minor version to write: 2 (the default) writes HDF5's latest file format, whose
+  /// superblock, object headers, attributes and chunk indices carry checksums, and the content
+  /// hash /:content_sha256; 1 writes a format 1.1 file as builds before 1.2 did (HDF5's
+  /// oldest file format, no content hash), for readers of older builds and for tests.
+  int format_minor = kFormatVersionMinor;
 };
 
 /// Writes `map` to `path` atomically: a temporary file in the same folder, then a rename.
@@ -22,9 +28,17 @@ Status writeMap(const Map& map, const std::string& path, const MapWriteConfig& c
 /// (fixed length only) and dataspace checked before it is read; the format tag, major version
 /// and units; every declared size against `limits` and every dataset's dtype, shape, layout
 /// (no virtual datasets, no external storage), filters and written storage before anything
-/// is allocated; checksums; then validateMap(). Never throws: on failure `map` is untouched
+/// is allocated; checksums; then validateMap() and, from format 1.2, the content hash (a map
+/// whose contents differ from the hash is `checksum_failed`). Never throws: on failure `map` is untouched
 /// and the message names the file, the dataset or attribute and the rule.
 Status readMap(const std::string& path, Map* map, const MapLimits& limits = {});
+
+/// The content hash of format 1.2: SHA-256 over a fixed serialisation of everything readMap
+/// reads into `map` (the format version, metadata, every plane's attributes, frame, polygon,
+/// grid origin, states and distances, the connections with their status, the graph), as 64
+/// hex digits. writeMap stores it in /:content_sha256 and readMap compares it.
+std::string mapContentSha256(const Map& map, int format_major = kFormatVersionMajor,
+                             int format_minor = kFormatVersionMinor);
 
 /// Convenience for API edges: throws planemap::Error on failure.
 Map loadMapOrThrow(const std::string& path);

@@ -9,7 +9,9 @@
 namespace planemap {
 
 constexpr int kFormatVersionMajor = 1;
-constexpr int kFormatVersionMinor = 1;
+constexpr int kFormatVersionMinor = 2;
+/// The first minor version written in HDF5's latest file format with /:content_sha256.
+constexpr int kFirstHashedFormatMinor = 2;
 constexpr const char* kFormatTag = "planemap";
 
 enum class LayoutKind { kAttribute, kGroup, kDataset };

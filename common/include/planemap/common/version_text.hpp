@@ -2,7 +2,7 @@
 // What every program prints for --version: its name and planemap's version, then the map-file
 // format versions it reads and writes (schemas/pmap_v1.md), e.g.
 //   planemapc 0.1.0
-//   map format: reads 1.x (this build knows up to 1.1), writes 1.1
+//   map format: reads 1.x (this build knows up to 1.2), writes 1.2
 #include <string>
 
 #include "planemap/common/map_layout.hpp"
