@@ -167,13 +167,19 @@ PlanResult Planner::plan(const Query& q) const {
   guess_input.start_v = spec.start_v;
   guess_input.start_omega = spec.start_omega;
   guess_input.goal_yaw = q.goal.yaw_rad;
+  const auto guess0 = Clock::now();
   const InitialGuess guess = makeInitialGuess(map_, guess_input, config_);
+  result.timings.guess_ms = msSince(guess0);
   if (guess.too_many_segments > 0.0) {
     char need[32];
     std::snprintf(need, sizeof(need), "%.3g", guess.too_many_segments);
     return fail(PlanStatus::kProblemTooLarge, std::string("the route would need at least ") + need +
                                                  " segments, above optimizer.max_segments = " +
                                                  std::to_string(config_.optimizer.max_segments));
+  }
+  if (Clock::now() > q.deadline) {
+    result.timings.optimize_ms = msSince(t0);
+    return fail(PlanStatus::kTimedOut, "the deadline passed while the initial guess was made");
   }
   spec.segments_per_part = guess.segments_per_part;
   spec.goal_theta = guess.goal_theta;
@@ -261,18 +267,32 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
   const std::size_t parts = spec.planes.size();
   IpoptOutcome outcome;
   std::shared_ptr<const MsProblem> solved;  // the problem of the outcome, for a later replan
+  std::string timed_out_while = "during the optimisation";  // where the deadline passed
   // Solves from a starting point with the given rows and evaluates the result: end-of-part
-  // error, trajectory and its 50 Hz check.
+  // error, trajectory and its 50 Hz check. The deadline is checked after the problem is built
+  // and after its starting point is computed (Ipopt checks it every iteration); once it has
+  // passed nothing more is evaluated.
   auto solve = [&](const OptimizerConfig& rows, const std::vector<double>* x_start) {
+    const auto build0 = Clock::now();
+    auto stop = [&](const char* where) {
+      result.timings.build_ms += msSince(build0);
+      outcome.solved = false;
+      outcome.timed_out = true;
+      timed_out_while = where;
+    };
+    if (Clock::now() > q.deadline) return stop("before the problem was built");
     auto problem_ptr = std::make_shared<MsProblem>(map_, spec, rl, rows);
     const MsProblem& problem = *problem_ptr;
     result.segments = problem.numSegments();
     result.variables = problem.numVariables();
     result.constraints = problem.numConstraints();
+    if (Clock::now() > q.deadline) return stop("while the problem was built");
     IpoptStart ipopt_start;
     if (x_start) ipopt_start.x = *x_start;
     else if (start.guess) ipopt_start.x = initialPoint(problem, *start.guess);
     else ipopt_start = shiftedPoint(*start.warm, *start.shift, *start.at, problem);
+    if (Clock::now() > q.deadline) return stop("while the problem's starting point was computed");
+    result.timings.build_ms += msSince(build0);
     const int earlier_iterations = outcome.iterations;
     const KktSolverStats earlier_kkt = outcome.kkt;
     outcome = solveWithIpopt(problem, ipopt_start, rows, q.deadline);
@@ -283,6 +303,7 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
     outcome.kkt.solves += earlier_kkt.solves;
     outcome.kkt.refinements += earlier_kkt.refinements;
     outcome.kkt.max_relative_residual = std::max(outcome.kkt.max_relative_residual, earlier_kkt.max_relative_residual);
+    if (outcome.timed_out) return;  // the plan is timed out (or the first solution stands): no evaluation
     std::vector<double> g(static_cast<std::size_t>(problem.numConstraints()));
     problem.constraints(outcome.x.data(), g.data(), nullptr);
     result.equality_error_m = 0.0;
@@ -326,6 +347,7 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
     solve(every_node, &first_outcome.x);
     repair_note = clearance_crossed ? " (solved again with twice the nodes)" : " (solved again with rows at every node)";
     if (!outcome.solved || outcome.timed_out) {
+      // The first solution stands, evaluated and within its deadline (checked below).
       const int iterations = outcome.iterations;
       const KktSolverStats kkt = outcome.kkt;
       result = first_result;
@@ -344,7 +366,10 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
     result.status = status;
     result.message = std::move(message);
   };
-  if (outcome.timed_out) return fail(PlanStatus::kTimedOut, "the deadline passed during the optimisation (" + std::to_string(outcome.iterations) + " Ipopt iterations)");
+  if (outcome.timed_out) {
+    return fail(PlanStatus::kTimedOut, "the deadline passed " + timed_out_while + " (" +
+                                           std::to_string(outcome.iterations) + " Ipopt iterations)");
+  }
   // Where the last iterate is furthest from feasible: the shooting equalities (the trajectory
   // does not close) or the limits sampled at 50 Hz.
   auto furthest = [&]() {

@@ -42,7 +42,8 @@ Status validatePlannerConfig(const PlannerConfig& c) {
     return bad("optimizer segment durations must satisfy 0 < min < max");
   if (!(o.nominal_speed_fraction > 0 && o.nominal_speed_fraction <= 1))
     return bad("optimizer.nominal_speed_fraction must be in (0, 1]");
-  if (!(o.check_tolerance >= 0)) return bad("optimizer.check_tolerance must be >= 0");
+  // No config makes ok mean less: every sampled limit within 1 % (issue 16, item 8).
+  if (!(o.check_tolerance >= 0 && o.check_tolerance <= 0.01)) return bad("optimizer.check_tolerance must be in [0, 0.01]");
   if (!(o.max_turn_per_segment_rad > 0)) return bad("optimizer.max_turn_per_segment_rad must be > 0");
   if (!(o.guess_extra_clearance_m >= 0)) return bad("optimizer.guess_extra_clearance_m must be >= 0");
   if (!(o.guess_max_radius_m > 0)) return bad("optimizer.guess_max_radius_m must be > 0");

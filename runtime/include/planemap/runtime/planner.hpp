@@ -43,6 +43,8 @@ struct StageTimings {
   double search_ms = 0.0;
   double optimize_ms = 0.0;
   double optimize_cpu_ms = 0.0;
+  double guess_ms = 0.0;  ///< of optimize_ms: the initial guess (plan only)
+  double build_ms = 0.0;  ///< of optimize_ms: building the problems and their starting points
 };
 
 struct WarmStart;  // the solution a replan starts from (runtime/src/warm_start.hpp)
