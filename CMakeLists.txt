@@ -23,6 +23,7 @@ endif()
 include(GNUInstallDirs)
 include(cmake/PlanemapWarnings.cmake)
 include(cmake/PlanemapLibrary.cmake)
+include(cmake/PlanemapSanitize.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)

@@ -21,3 +21,4 @@ planemap_add_library(common SOURCES
 target_include_directories(planemap_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 target_link_libraries(planemap_common PUBLIC Eigen3::Eigen PRIVATE hdf5::hdf5_cpp hdf5::hdf5)
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/include/planemap/version.hpp" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/planemap)
+planemap_sanitize(planemap_common)

@@ -28,6 +28,7 @@ planemap_add_library(runtime SHARED SOURCES
   src/planner.cpp)
 target_link_libraries(planemap_runtime PUBLIC planemap::common PRIVATE planemap_ipopt)
 target_link_options(planemap_runtime PRIVATE "LINKER:--exclude-libs,libipopt.a")
+planemap_sanitize(planemap_runtime)
 
 # planemap-plan: the CLI. yaml-cpp, CLI11 and nlohmann-json are its own dependencies, not the
 # library's.
@@ -38,12 +39,14 @@ add_library(planemap_planner_yaml STATIC tools/planner_config_yaml.cpp)
 target_include_directories(planemap_planner_yaml PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
 target_link_libraries(planemap_planner_yaml PUBLIC planemap::runtime PRIVATE yaml-cpp)
 planemap_set_warnings(planemap_planner_yaml)
+planemap_sanitize(planemap_planner_yaml)
 add_executable(planemap-plan tools/planemap_plan_main.cpp)
 target_link_libraries(planemap-plan PRIVATE planemap_planner_yaml planemap::runtime nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)
   target_link_libraries(planemap-plan PRIVATE CLI11::CLI11)
 endif()
 planemap_set_warnings(planemap-plan)
+planemap_sanitize(planemap-plan)
 install(TARGETS planemap-plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The Python bindings (import planemap): a module of their own beside the library.

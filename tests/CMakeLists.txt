@@ -15,6 +15,7 @@ function(planemap_add_test name)
     PLANEMAP_BINARY_DIR="${PROJECT_BINARY_DIR}"
     PLANEMAP_SHARED_DATA_DIR="${PLANEMAP_SHARED_DATA_DIR}")
   planemap_set_warnings(${name})
+  planemap_sanitize(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
