@@ -27,3 +27,18 @@ target_link_libraries(fuzz_cloud_reader PRIVATE planemap::common)
 target_compile_options(fuzz_cloud_reader PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
 target_link_options(fuzz_cloud_reader PRIVATE -fsanitize=fuzzer,address,undefined)
 planemap_set_warnings(fuzz_cloud_reader)
+
+# The YAML config adapters of planemapc and planemap-plan, compiled from their sources (with
+# the planner config's validation; neither PCL, CGAL nor Ipopt is needed). yaml-cpp is the
+# system's, uninstrumented.
+find_package(yaml-cpp REQUIRED)
+add_executable(fuzz_config_yaml fuzz_config_yaml.cpp ${PROJECT_SOURCE_DIR}/compiler/src/config_yaml.cpp
+               ${PROJECT_SOURCE_DIR}/compiler/src/gravity.cpp
+               ${PROJECT_SOURCE_DIR}/runtime/tools/planner_config_yaml.cpp
+               ${PROJECT_SOURCE_DIR}/runtime/src/planner_config.cpp)
+target_include_directories(fuzz_config_yaml PRIVATE ${PROJECT_SOURCE_DIR}/compiler/include
+                           ${PROJECT_SOURCE_DIR}/runtime/include ${PROJECT_SOURCE_DIR}/runtime/tools)
+target_link_libraries(fuzz_config_yaml PRIVATE planemap::common yaml-cpp)
+target_compile_options(fuzz_config_yaml PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_link_options(fuzz_config_yaml PRIVATE -fsanitize=fuzzer,address,undefined)
+planemap_set_warnings(fuzz_config_yaml)

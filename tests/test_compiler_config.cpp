@@ -41,6 +41,26 @@ TEST(CompilerConfig, RefusesBadValuesNamingTheKey) {
   EXPECT_DOUBLE_EQ(c.grid.resolution_m, CompilerConfig{}.grid.resolution_m);  // nothing applied
 }
 
+// A refusal that quotes the input stays one line: a key holding a line break (YAML's "\n"
+// escape) or a control character, and yaml-cpp's own excerpt of bad input (found by
+// fuzz_config_yaml: fuzz/regressions/config_yaml/), show them as \xNN.
+TEST(CompilerConfig, RefusalsQuotingTheInputStayOneLine) {
+  CompilerConfig c;
+  Status s = applyConfigYaml("grid:\n  \"resolution\\n_m\": 0.1\n", "a.yaml", &c);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.message().find('\n'), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("resolution\\x0a_m"), std::string::npos) << s.message();
+  std::ifstream in(std::string(PLANEMAP_SOURCE_DIR) + "/fuzz/regressions/config_yaml/yaml_error_quotes_a_line_break",
+                   std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  ASSERT_GT(bytes.str().size(), 1u);
+  // (found on the planner's adapter, first byte odd; both adapters share the fix)
+  s = applyConfigYaml(bytes.str().substr(1), "b.yaml", &c);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.message().find('\n'), std::string::npos) << s.message();
+}
+
 TEST(CompilerConfig, YamlRoundTrip) {
   CompilerConfig a;
   ASSERT_TRUE(applyConfigOverride("grid.resolution_m=0.07", &a).ok());

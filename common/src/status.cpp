@@ -1,4 +1,7 @@
 #include "planemap/common/status.hpp"
+#include "planemap/common/one_line.hpp"
+
+#include <cstdio>
 
 namespace planemap {
 
@@ -24,6 +27,22 @@ const char* toString(StatusCode code) {
 std::string Status::toString() const {
   if (ok()) return "ok";
   return std::string(planemap::toString(code_)) + ": " + message_;
+}
+
+std::string oneLine(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\x%02x", c);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out;
 }
 
 }  // namespace planemap

@@ -7,6 +7,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "planemap/common/one_line.hpp"
+
 #include <cmath>
 #include <functional>
 #include <map>
@@ -203,12 +205,12 @@ Status applyConfigYaml(const std::string& yaml_text, const std::string& source, 
     const YAML::Node root = YAML::Load(yaml_text);
     if (root.IsNull()) return Status::Ok();
     const Status s = applyNode(root, "", all, &next);
-    if (!s.ok()) return Status(s.code(), source + ": " + s.message());
+    if (!s.ok()) return Status(s.code(), oneLine(source + ": " + s.message()));
   } catch (const YAML::Exception& e) {
-    return Status(StatusCode::kBadFormat, source + ": YAML error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    return Status(StatusCode::kBadFormat, oneLine(source + ": YAML error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg));
   }
   const Status v = validateConfig(next);
-  if (!v.ok()) return Status(v.code(), source + ": " + v.message());
+  if (!v.ok()) return Status(v.code(), oneLine(source + ": " + v.message()));
   *config = next;
   return Status::Ok();
 }

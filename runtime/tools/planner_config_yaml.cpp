@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "planemap/common/one_line.hpp"
+
 #include <cmath>
 #include <functional>
 #include <map>
@@ -156,13 +158,13 @@ Status applyPlannerYaml(const std::string& yaml_text, const std::string& source,
     const YAML::Node root = YAML::Load(yaml_text);
     if (!root.IsNull()) {
       const Status s = applyNode(root, "", &next);
-      if (!s.ok()) return Status(s.code(), source + ": " + s.message());
+      if (!s.ok()) return Status(s.code(), oneLine(source + ": " + s.message()));
     }
   } catch (const YAML::Exception& e) {
-    return Status(StatusCode::kBadFormat, source + ": YAML error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    return Status(StatusCode::kBadFormat, oneLine(source + ": YAML error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg));
   }
   const Status v = validatePlannerConfig(next);
-  if (!v.ok()) return Status(v.code(), source + ": " + v.message());
+  if (!v.ok()) return Status(v.code(), oneLine(source + ": " + v.message()));
   *config = next;
   return Status::Ok();
 }
