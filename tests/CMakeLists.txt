@@ -15,10 +15,12 @@ function(planemap_add_test name)
     PLANEMAP_BINARY_DIR="${PROJECT_BINARY_DIR}"
     PLANEMAP_SHARED_DATA_DIR="${PLANEMAP_SHARED_DATA_DIR}")
   planemap_set_warnings(${name})
+  planemap_sanitize(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
 planemap_add_test(test_map_io SOURCES test_map_io.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
+planemap_add_test(test_map_integrity SOURCES test_map_integrity.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
 planemap_add_test(test_map_layout SOURCES test_map_layout.cpp LIBS planemap::common)
 planemap_add_test(test_map_hostile SOURCES test_map_hostile.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
 planemap_add_test(test_map_validate SOURCES test_map_validate.cpp test_support.cpp LIBS planemap::common)

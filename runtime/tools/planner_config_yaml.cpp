@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "planemap/common/one_line.hpp"
+
 #include <cmath>
 #include <functional>
 #include <map>
@@ -53,7 +55,7 @@ const std::vector<Binding>& bindings() {
     PM_INT("optimizer.simpson_intervals", optimizer.simpson_intervals, 2, 64, "Simpson intervals per segment (even); constraints are imposed at its nodes");
     PM_INT("optimizer.dynamics_node_stride", optimizer.dynamics_node_stride, 1, 64, "speed, coupling, acceleration and stair rows at every this-th Simpson node (clearance rows at every even node)");
     PM_REAL("optimizer.repair_tolerance", optimizer.repair_tolerance, 0.0, 1.0, "a 50 Hz check finding a limit crossed by more than this fraction solves again, from that solution, with rows at every node");
-    PM_REAL("optimizer.check_tolerance", optimizer.check_tolerance, 0.0, 1.0, "a plan is ok only if every limit holds at 50 Hz to this fraction; beyond it the status is constraint_violated and the message names the limit, by how much, when and where");
+    PM_REAL("optimizer.check_tolerance", optimizer.check_tolerance, 0.0, 0.01, "a plan is ok only if every limit holds at 50 Hz to this fraction (at most 1 %); beyond it the status is constraint_violated and the message names the limit, by how much, when and where");
     PM_REAL("optimizer.jerk_weight_yaw", optimizer.jerk_weight_yaw, 0.0, 1e6, "W for the yaw jerk [s^5/rad^2]");
     PM_REAL("optimizer.jerk_weight_arc", optimizer.jerk_weight_arc, 0.0, 1e6, "W for the arc-length jerk [s^5/m^2]");
     PM_REAL("optimizer.time_weight", optimizer.time_weight, 1e-6, 1e6, "epsilon_T, weight of the duration [1/s]");
@@ -157,13 +159,13 @@ Status applyPlannerYaml(const std::string& yaml_text, const std::string& source,
     const YAML::Node root = YAML::Load(yaml_text);
     if (!root.IsNull()) {
       const Status s = applyNode(root, "", &next);
-      if (!s.ok()) return Status(s.code(), source + ": " + s.message());
+      if (!s.ok()) return Status(s.code(), oneLine(source + ": " + s.message()));
     }
   } catch (const YAML::Exception& e) {
-    return Status(StatusCode::kBadFormat, source + ": YAML error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    return Status(StatusCode::kBadFormat, oneLine(source + ": YAML error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg));
   }
   const Status v = validatePlannerConfig(next);
-  if (!v.ok()) return Status(v.code(), source + ": " + v.message());
+  if (!v.ok()) return Status(v.code(), oneLine(source + ": " + v.message()));
   *config = next;
   return Status::Ok();
 }
