@@ -53,11 +53,11 @@ TEST(CompilerStairs, FlightsOfModerateDensityScansAreFoundAndJoined) {
   const StairSweep t = sweepStairs(21, 45, 30.0, 150.0);
   ASSERT_GE(t.buildings, 5) << "the seeds hold scans of moderate density";
   ASSERT_GE(t.stairs_truth, 20) << "the seeds hold flights";
-  // Floors just under the figures of the day the test was written (56 of 75 flights, 69 of 110
-  // connections, 11 false joins: mostly to map pieces with no truth plane), not the issue's
-  // targets.
-  EXPECT_GE(t.stairs_found, 0.65 * t.stairs_truth);
-  EXPECT_GE(t.connections_joined, 0.6 * t.connections_truth);
+  // Floors just under the figures measured (56 of 75 flights, 69 of 110 connections, 11 false
+  // joins, mostly to map pieces with no truth plane, the day the test was written; with the
+  // shapes stage 66, 72 and 13), not the targets.
+  EXPECT_GE(t.stairs_found, 0.8 * t.stairs_truth);
+  EXPECT_GE(t.connections_joined, 0.62 * t.connections_truth);
   EXPECT_LE(t.false_joins, 16);
 }
 

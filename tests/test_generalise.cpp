@@ -20,13 +20,15 @@ namespace {
 // with a graph path planned ok; with a flight's steps counted per height and scaled to the
 // scan's density, and stair lines reaching past a flight's polygon, 82.8 %, 87.5 %, 62.2 %, 5,
 // 53.6 %, 150 of 156; with a narrow passage's room taken across slanted lines too (issue 15,
-// fourth session: seed 11's slanted door) 152 of 156. A floor sits just under its figure; the planned share has more
-// room, since an optimisation near its iteration limit may end either way on another machine.
-constexpr double kPlaneRecallFloor = 0.81;
-constexpr double kPlanePrecisionFloor = 0.85;
-constexpr double kConnectionRecallFloor = 0.60;
-constexpr int kFalseJoinsCeiling = 7;
-constexpr double kGraphPathFloor = 0.52;
+// fourth session: seed 11's slanted door) 152 of 156; with sparse scans' flights found by their
+// shape (the shapes stage) 91.2 %, 88.7 %, 77.5 %, 6, 55.7 %, 158 of 162. A floor sits just
+// under its figure; the planned share has more room, since an optimisation near its iteration
+// limit may end either way on another machine.
+constexpr double kPlaneRecallFloor = 0.89;
+constexpr double kPlanePrecisionFloor = 0.86;
+constexpr double kConnectionRecallFloor = 0.75;
+constexpr int kFalseJoinsCeiling = 8;
+constexpr double kGraphPathFloor = 0.54;
 constexpr double kPlannedOfPathFloor = 0.93;
 
 TEST(Generalise, TwentyRandomBuildingsKeepTheirRates) {
