@@ -28,6 +28,9 @@ using detail::minorHorizontalExtent;
 using detail::Tread;
 
 
+/// A flight's band about its plane: the sawtooth's height and some noise [m].
+double flightBand(const StairConfig& config) { return 0.6 * config.max_riser_m; }
+
 /// True if some point of b lies within about 0.1 m of a point of a.
 bool touches(const AnalysedCloud& cloud, const std::vector<int>& a, const std::vector<int>& b) {
   const double rc = 0.1;
@@ -188,8 +191,6 @@ double fillRatio(const AnalysedCloud& cloud, const PlaneCandidate& p, double are
   return detail::projectedArea(cloud, p, area_cell) / box.area();
 }
 
-/// A flight's band about its plane: the sawtooth's height and some noise.
-double band_of(const StairConfig& config) { return 0.6 * config.max_riser_m; }
 /// Flights are inclined within these [deg].
 constexpr double kMinFlightDeg = 15.0;
 constexpr double kMaxFlightDeg = 50.0;
@@ -203,23 +204,20 @@ constexpr double kMaxPieceOnFlightM2 = 3.0;
 void extendAlongTheStaircase(const AnalysedCloud& cloud, const std::vector<int>& pool, const std::vector<bool>& used,
                              const PlaneCandidate& plane, const detail::SawtoothFit& fit, double tolerance_m,
                              std::vector<int>* flight) {
-  const Vec3 ascent = ascentDirection(plane.normal), lateral = plane.normal.cross(ascent);
+  PlaneCandidate own_points = plane;  // the plane's frame, the points kept so far
+  own_points.indices = *flight;
+  const FlightBox box(cloud, own_points);
+  if (!box.valid()) return;
   std::unordered_set<int> own(flight->begin(), flight->end());
-  double alo = 1e300, ahi = -1e300, llo = 1e300, lhi = -1e300;
-  for (int i : *flight) {
-    const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - plane.centroid;
-    alo = std::min(alo, ascent.dot(d)), ahi = std::max(ahi, ascent.dot(d));
-    llo = std::min(llo, lateral.dot(d)), lhi = std::max(lhi, lateral.dot(d));
-  }
   const double step_m = std::hypot(fit.run_m, fit.rise_m), max_gap = 1.5 * step_m;
   std::vector<std::pair<double, int>> below, above;  // (distance past the end, point)
   for (int i : pool) {
     if (used[static_cast<std::size_t>(i)] || own.count(i)) continue;
-    const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - plane.centroid;
-    const double a = ascent.dot(d), l = lateral.dot(d);
-    if (l < llo - 0.1 || l > lhi + 0.1 || (a >= alo && a <= ahi)) continue;
-    if (std::abs(detail::sawtoothResidual(fit, plane.inclination_rad, {a, plane.normal.dot(d)})) > tolerance_m) continue;
-    (a > ahi ? above : below).push_back({a > ahi ? a - ahi : alo - a, i});
+    const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - box.centroid;
+    const double a = box.ascent.dot(d), l = box.lateral.dot(d);
+    if (l < box.llo - 0.1 || l > box.lhi + 0.1 || (a >= box.alo && a <= box.ahi)) continue;
+    if (std::abs(detail::sawtoothResidual(fit, plane.inclination_rad, {a, box.normal.dot(d)})) > tolerance_m) continue;
+    (a > box.ahi ? above : below).push_back({a > box.ahi ? a - box.ahi : box.alo - a, i});
   }
   for (auto* side : {&below, &above}) {
     std::sort(side->begin(), side->end());
@@ -255,7 +253,7 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
   const std::vector<std::vector<int>> groups = connectedGroups(cloud, *clutter, scale.cell_m);
   std::vector<bool> used(cloud.points.size(), false);
   std::mt19937 rng(1);  // fixed seed: the same cloud gives the same map
-  const double band = 0.6 * config.max_riser_m;
+  const double band = flightBand(config);
   // RANSAC counts the points within this of a plane: on a sparse scan the sawtooth's own
   // height, so that a plane between a flight and its underside counts fewer than the flight's.
   const double count_band = scale.max_sawtooth_ratio > 0.0 ? 0.4 * config.max_riser_m : band;
@@ -484,7 +482,7 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
   std::vector<FlightBox> widths;
   for (const PlaneCandidate& st : stairs) widths.emplace_back(cloud, st);
   detail::removePointsOf(stairs, cloud.points.size(), &pool);
-  for (PlaneCandidate& st : stairs) absorbInBox(cloud, 0.05, 0.6 * config.max_riser_m, &st, &pool);
+  for (PlaneCandidate& st : stairs) absorbInBox(cloud, 0.05, flightBand(config), &st, &pool);
   // 2. Stair-like planes in what is left.
   for (PlaneCandidate& st : stairsFromClutter(cloud, config, ClutterScale{}, &pool)) stairs.push_back(std::move(st));
   {
@@ -547,7 +545,7 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
   planes->vertical.swap(kept_vertical);
   // Edge points of treads and risers (blended normals) are left as clutter by region
   // growing: they belong to the flight.
-  detail::absorbClutter(cloud, 0.0, config.max_riser_m * 0.6, 0, 2, planes);
+  detail::absorbClutter(cloud, 0.0, flightBand(config), 0, 2, planes);
   // The flights are the last `found` planes, the chained ones (which have widths) first.
   for (std::size_t f = 0; f < widths.size(); ++f) {
     PlaneCandidate& p = planes->traversable[planes->traversable.size() - static_cast<std::size_t>(found) + f];
@@ -639,7 +637,7 @@ int recoverSparseFlights(const AnalysedCloud& cloud, const StairConfig& config, 
       if (detail::projectedArea(cloud, p, scale.area_cell_m) > kMaxPieceOnFlightM2) continue;
       std::vector<int> on, off;
       for (int i : p.indices) {
-        (box.contains(cloud.points[static_cast<std::size_t>(i)], 0.3, 0.1, band_of(config)) ? on : off).push_back(i);
+        (box.contains(cloud.points[static_cast<std::size_t>(i)], 0.3, 0.1, flightBand(config)) ? on : off).push_back(i);
       }
       if (10 * on.size() < 3 * p.indices.size()) continue;
       f.indices.insert(f.indices.end(), on.begin(), on.end());

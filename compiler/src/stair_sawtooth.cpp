@@ -4,15 +4,33 @@
 #include <cmath>
 
 namespace planemap::compiler::detail {
+namespace {
+
+/// Every k-th offset, so that at most max_points remain.
+std::vector<PlaneOffset> thinned(const std::vector<PlaneOffset>& points, std::size_t max_points) {
+  const std::size_t stride = std::max<std::size_t>(1, (points.size() + max_points - 1) / std::max<std::size_t>(1, max_points));
+  std::vector<PlaneOffset> out;
+  for (std::size_t k = 0; k < points.size(); k += stride) out.push_back(points[k]);
+  return out;
+}
+
+/// The staircase's offset from its plane at `along`: a step is `period` long in the plane, its
+/// tread the first `tread_share` of it (the offset falls from +peak/2 to -peak/2), its riser the
+/// rest (it climbs back).
+double sawtoothOffset(double along, double phase, double period, double tread_share, double peak) {
+  double u = (along - phase) / period;
+  u -= std::floor(u);
+  return u < tread_share ? peak * (0.5 - u / tread_share) : peak * (-0.5 + (u - tread_share) / (1.0 - tread_share));
+}
+
+}  // namespace
 
 SawtoothFit fitSawtooth(const std::vector<PlaneOffset>& points, double inclination_rad, double min_rise_m,
                         double max_rise_m, double min_run_m, double max_run_m, double truncate_m,
                         std::size_t max_points) {
   SawtoothFit fit;
   if (points.empty()) return fit;
-  std::vector<PlaneOffset> pts;
-  const std::size_t stride = std::max<std::size_t>(1, (points.size() + max_points - 1) / std::max<std::size_t>(1, max_points));
-  for (std::size_t k = 0; k < points.size(); k += stride) pts.push_back(points[k]);
+  const std::vector<PlaneOffset> pts = thinned(points, max_points);
   const double t2 = truncate_m * truncate_m;
   const double n = static_cast<double>(pts.size());
   for (const PlaneOffset& p : pts) fit.plane_cost += std::min(p.off * p.off, t2);
@@ -33,11 +51,7 @@ SawtoothFit fitSawtooth(const std::vector<PlaneOffset>& points, double inclinati
       const double phase = period * k / kPhases;
       double cost = 0.0;
       for (const PlaneOffset& p : pts) {
-        double u = (p.along - phase) / period;
-        u -= std::floor(u);
-        const double model = u < tread_share ? peak * (0.5 - u / tread_share)
-                                             : peak * (-0.5 + (u - tread_share) / (1.0 - tread_share));
-        const double r = p.off - model;
+        const double r = p.off - sawtoothOffset(p.along, phase, period, tread_share, peak);
         cost += std::min(r * r, t2);
       }
       cost /= n;
@@ -66,20 +80,14 @@ double sawtoothResidual(const SawtoothFit& fit, double inclination_rad, const Pl
   if (fit.run_m <= 0.0) return p.off;
   const double theta = inclination_rad + fit.tilt_rad;
   const double cos_t = std::cos(theta), sin_t = std::sin(theta), tread_share = cos_t * cos_t;
-  const double period = fit.run_m / cos_t, peak = fit.run_m * sin_t;
-  double u = (p.along - fit.phase_m) / period;
-  u -= std::floor(u);
-  const double model = u < tread_share ? peak * (0.5 - u / tread_share) : peak * (-0.5 + (u - tread_share) / (1.0 - tread_share));
-  return p.off - model;
+  return p.off - sawtoothOffset(p.along, fit.phase_m, fit.run_m / cos_t, tread_share, fit.run_m * sin_t);
 }
 
 SawtoothFit fitSawtoothTilted(const std::vector<PlaneOffset>& points, double inclination_rad, double min_rise_m,
                               double max_rise_m, double min_run_m, double max_run_m, double truncate_m,
                               double max_tilt_rad, double tilt_step_rad, double max_shift_m, double shift_step_m,
                               std::size_t max_points) {
-  std::vector<PlaneOffset> pts;
-  const std::size_t stride = std::max<std::size_t>(1, (points.size() + max_points - 1) / std::max<std::size_t>(1, max_points));
-  for (std::size_t k = 0; k < points.size(); k += stride) pts.push_back(points[k]);
+  const std::vector<PlaneOffset> pts = thinned(points, max_points);
   SawtoothFit best;
   bool have = false;
   const int nt = tilt_step_rad > 0.0 ? static_cast<int>(std::floor(max_tilt_rad / tilt_step_rad + 1e-9)) : 0;
