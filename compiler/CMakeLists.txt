@@ -19,6 +19,7 @@ planemap_add_library(compiler SHARED SOURCES
   src/level_layers.cpp
   src/region_growing.cpp
   src/plane_fit.cpp
+  src/ramp_creases.cpp
   src/classify_planes.cpp
   src/stair_flights.cpp
   src/stair_chains.cpp

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "planemap/common/geometry.hpp"
+#include "planemap/common/map_explain.hpp"
 #include "planemap/common/map_io.hpp"
 #include "planemap/compiler/pipeline.hpp"
 #include "planemap/runtime/graph_search.hpp"
@@ -334,8 +335,15 @@ BuildingResult evaluateBuilding(std::uint64_t seed, const SweepOptions& options)
       continue;
     }
     if (st != runtime::PlanStatus::kOk) {
-      fail(std::string("no graph path") + (st == runtime::PlanStatus::kNoValidPath ? "" : std::string(": ") + runtime::toString(st)),
-           q.name);
+      std::string why;
+      if (st == runtime::PlanStatus::kNoValidPath) {  // are the two planes joined (then the loss is inside a plane)?
+        ExplainConfig ec;
+        ec.safety_distance_m = pc.robot.safety_distance_m;
+        if (explainRoute(map, ls.plane, lg.plane, ec).joined) why = ": planes joined, no in-plane path";
+      } else {
+        why = std::string(": ") + runtime::toString(st);
+      }
+      fail("no graph path" + why, q.name);
       continue;
     }
     ++r.with_graph_path;

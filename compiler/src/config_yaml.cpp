@@ -113,6 +113,11 @@ std::vector<Binding> bindings() {
   PM_REAL("ceilings.contact_max_m", ceilings.contact_max_m, 0.0, 2.0, "... and at most this far (under a slab's thickness) touch it: walls stand on a floor and end at a ceiling [m]");
   PM_INT("ceilings.min_contact_points", ceilings.min_contact_points, 1, 1000000, "a level plane touched from below by at least this many obstacle points ...");
   PM_REAL("ceilings.below_ratio", ceilings.below_ratio, 1.0, 1000.0, "... and this many times more than from above is a ceiling seen from below, and dropped");
+  PM_REAL("creases.min_height_m", creases.min_height_m, 0.0, 1.0, "ramp creases (a ramp keeps the floor points along its line with a floor only over its own width there): a ramp point closer than this to a floor's plane, or noise_factor times the floor's RMS if more, is a crease point [m]");
+  PM_REAL("creases.noise_factor", creases.noise_factor, 0.0, 100.0, "... see creases.min_height_m");
+  PM_REAL("creases.band_length_m", creases.band_length_m, 0.01, 10.0, "the ramp's width at the crease is that of its points from the crease height on, this much further along its ascent [m]");
+  PM_INT("creases.min_band_points", creases.min_band_points, 1, 1000000, "a crease is trimmed only where that band holds at least this many points");
+  PM_REAL("creases.margin_m", creases.margin_m, 0.0, 5.0, "crease points up to this far beyond the band's width stay with the ramp [m]");
   PM_REAL("boundary.expansion_m", boundary.expansion_m, 0.0, 5.0, "convex boundary pushed outward by this [m]");
   PM_REAL("connect.min_angle_deg", connect.min_angle_deg, 0.1, 90.0, "planes closer to parallel than this do not connect [deg]");
   PM_REAL("connect.max_stair_turn_deg", connect.max_stair_turn_deg, 0.0, 180.0, "two stair planes connect directly only if their ascent directions agree within this (two pieces of one flight); flights at an angle meet through their landing [deg]");

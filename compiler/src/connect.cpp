@@ -262,13 +262,17 @@ std::vector<Connection> connectPlanes(const std::vector<PlaneGeometry>& planes, 
       // Planes that do not meet in a crease, at least one of them inclined (neighbouring pieces
       // of a curved ramp cross each other along the ramp, not across it; a shallow ramp meets
       // a landing at an angle too small for a stable intersection), may join along their seam;
-      // so may two whose crease is clipped to a stub less than half the seam's length (the
-      // crease of two pieces of a curved ramp crosses the seam). Never a stair, which is
+      // so may two inclined planes whose crease is clipped to a stub less than half the
+      // seam's length (the crease of two pieces of a curved ramp crosses the seam). A level
+      // plane meets an inclined one along the latter's contour, which is their crease: there the
+      // seam, which runs round a shallow ramp's foot and up its sides as far as the ramp stays
+      // within max_point_distance_m of the floor, is no better line (random building 57: a 4.6
+      // deg ramp's 1.1 m foot line against a 5.3 m seam up its sides). Never a stair, which is
       // entered over its foot or top line.
       const bool seam_allowed =
           A.kind != PlaneKind::kStair && B.kind != PlaneKind::kStair && (inclined(A) || inclined(B));
       if (seam_allowed && seamConnection(A, B, world[i], world[j], config, &s0, &s1) &&
-          (!crease || (e1 - e0).norm() < 0.5 * (s1 - s0).norm())) {
+          (!crease || (inclined(A) && inclined(B) && (e1 - e0).norm() < 0.5 * (s1 - s0).norm()))) {
         out.push_back(Connection{static_cast<int>(i), static_cast<int>(j), s0, s1});
       } else if (crease) {
         out.push_back(Connection{static_cast<int>(i), static_cast<int>(j), e0, e1});

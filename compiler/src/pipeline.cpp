@@ -106,6 +106,9 @@ Status compileCloud(const PointCloud& cloud, const CompilerConfig& config, Map* 
   const int ceilings_touched = dropCeilingsByContact(analysed, config.ceilings, &planes, &ceiling_heights);
   timer.finish("ceilings", std::to_string(ceilings_touched) + " ceilings (touched from below) dropped, " +
                                std::to_string(planes.traversable.size()) + " traversable planes");
+  timer.start();
+  const int crease_points = trimRampCreases(analysed, config.creases, config.merge.adjacency_m, &planes);
+  timer.finish("creases", std::to_string(crease_points) + " points along ramp creases, past the ramps' sides, left to the floors");
   if (planes.traversable.empty()) {
     return Status(StatusCode::kEmptyInput, "no traversable surface found in the cloud (no level or inclined plane of at least " +
                                                std::to_string(config.classify.min_plane_area_m2) + " m^2)");

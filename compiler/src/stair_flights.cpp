@@ -430,7 +430,111 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
   return flights;
 }
 
+/// A flight fits a staircase clearly when its ratio (stair_sawtooth.hpp) is at most this.
+constexpr double kMaxExtendRatio = 0.75;
+/// An extension holds at least this fraction of the flight's points per step, per step it adds.
+constexpr double kMinExtendDensity = 0.25;
+/// Clutter within this of a level plane's point (horizontally) and at its height lies on it [m].
+constexpr double kLevelReachM = 0.15;
+
 }  // namespace
+
+namespace detail {
+
+/// A flight found by its treads can stop short of its landing or floor: treads that did not
+/// chain (at the corner of an L-shaped stair, where a rail and the landing's edge blend the
+/// normals, random building 4 left a flight's lowest 0.9 m in the clutter, and with it the
+/// flight's line to its landing) stay clutter. The clutter on the flight's staircase that
+/// continues it without a gap joins it (extendAlongTheStaircase), for every flight whose
+/// points fit a staircase clearly (ratio at most kMaxExtendRatio).
+int extendFlightsAlongTheirStaircases(const AnalysedCloud& cloud, const StairConfig& config, std::size_t first,
+                                      ClassifiedPlanes* planes) {
+  const double band = flightBand(config);
+  std::vector<bool> taken(cloud.points.size(), false);
+  // Clutter at the height of a level plane beside it (a landing's or a floor's edge, whose
+  // normals the flight's end blends) is that plane's, not a step: a flight continued onto it
+  // reaches over the landing and takes the landing's obstacles into its grid by the line. Such
+  // points are never taken.
+  std::vector<bool> skip(cloud.points.size(), false);
+  {
+    std::unordered_map<std::int64_t, std::vector<int>> level_cells;
+    auto cellOf = [&](const Vec3& q, int dx, int dy) {
+      return cellKey(cellIndex(q.x(), kLevelReachM) + dx, cellIndex(q.y(), kLevelReachM) + dy, 0);
+    };
+    for (std::size_t k = 0; k < first; ++k) {
+      const PlaneCandidate& p = planes->traversable[k];
+      if (p.kind != PlaneKind::kFloor) continue;
+      for (int i : p.indices) level_cells[cellOf(cloud.points[static_cast<std::size_t>(i)].cast<double>(), 0, 0)].push_back(i);
+    }
+    for (int i : planes->clutter) {
+      const Vec3 q = cloud.points[static_cast<std::size_t>(i)].cast<double>();
+      for (int dx = -1; dx <= 1 && !skip[static_cast<std::size_t>(i)]; ++dx) {
+        for (int dy = -1; dy <= 1 && !skip[static_cast<std::size_t>(i)]; ++dy) {
+          const auto it = level_cells.find(cellOf(q, dx, dy));
+          if (it == level_cells.end()) continue;
+          for (int j : it->second) {
+            const Vec3 d = cloud.points[static_cast<std::size_t>(j)].cast<double>() - q;
+            if (std::abs(d.z()) <= config.tread_height_tol_m && d.head<2>().norm() <= kLevelReachM) {
+              skip[static_cast<std::size_t>(i)] = true;
+              break;
+            }
+          }
+        }
+      }
+    }
+  }
+  int extended = 0;
+  for (std::size_t k = first; k < planes->traversable.size(); ++k) {
+    PlaneCandidate& p = planes->traversable[k];
+    const Vec3 ascent = ascentDirection(p.normal);
+    if (ascent.isZero()) continue;
+    std::vector<detail::PlaneOffset> offsets;
+    offsets.reserve(p.indices.size());
+    for (int i : p.indices) {
+      const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - p.centroid;
+      offsets.push_back({ascent.dot(d), p.normal.dot(d)});
+    }
+    const detail::SawtoothFit fit = detail::fitSawtoothTilted(offsets, p.inclination_rad, config.min_riser_m, config.max_riser_m, 0.15,
+                                                              config.max_tread_depth_m, 0.5 * band, 3.0 * kDeg, 1.0 * kDeg, 0.02, 0.02);
+    if (fit.run_m <= 0.0 || fit.ratio() > kMaxExtendRatio) continue;
+    std::vector<int> flight = p.indices;
+    const std::size_t before = flight.size();
+    extendAlongTheStaircase(cloud, planes->clutter, skip, p, fit, 0.5 * band, &flight);
+    if (flight.size() == before) continue;
+    // Only a flight that stopped a step or more short is extended: a few blurred edge points
+    // past a whole flight's ends would only tilt its refit (and move its lines).
+    {
+      double lo = 1e300, hi = -1e300, new_lo = 1e300, new_hi = -1e300;
+      for (std::size_t j = 0; j < flight.size(); ++j) {
+        const double a = ascent.dot(cloud.points[static_cast<std::size_t>(flight[j])].cast<double>() - p.centroid);
+        if (j < before) lo = std::min(lo, a), hi = std::max(hi, a);
+        new_lo = std::min(new_lo, a), new_hi = std::max(new_hi, a);
+      }
+      const double step_m = std::hypot(fit.run_m, fit.rise_m);
+      if (lo - new_lo < step_m && new_hi - hi < step_m) continue;
+      // ... and steps, not a few stray points a step away: the points taken per step of the
+      // extension at least kMinExtendDensity of the flight's own per step.
+      const double own_per_step = static_cast<double>(before) * step_m / std::max(step_m, hi - lo);
+      const double steps_added = ((lo - new_lo) + (new_hi - hi)) / step_m;
+      if (static_cast<double>(flight.size() - before) < kMinExtendDensity * own_per_step * steps_added) continue;
+    }
+    for (std::size_t j = before; j < flight.size(); ++j) taken[static_cast<std::size_t>(flight[j])] = skip[static_cast<std::size_t>(flight[j])] = true;
+    p.indices.swap(flight);
+    std::sort(p.indices.begin(), p.indices.end());
+    detail::fitPlane(cloud, &p);
+    ++extended;
+  }
+  if (extended > 0) {
+    std::vector<int> rest;
+    for (int i : planes->clutter) {
+      if (!taken[static_cast<std::size_t>(i)]) rest.push_back(i);
+    }
+    planes->clutter.swap(rest);
+  }
+  return extended;
+}
+
+}  // namespace detail
 
 int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, ClassifiedPlanes* planes) {
   std::vector<bool> remove_traversable(planes->traversable.size(), false);
@@ -557,6 +661,7 @@ int mergeStairs(const AnalysedCloud& cloud, const StairConfig& config, Classifie
     p.indices.swap(own);
     detail::fitPlane(cloud, &p);
   }
+  detail::extendFlightsAlongTheirStaircases(cloud, config, planes->traversable.size() - static_cast<std::size_t>(found), planes);
   std::sort(planes->clutter.begin(), planes->clutter.end());
   return found;
 }

@@ -106,6 +106,19 @@ struct CeilingConfig {
   double below_ratio = 3.0;          ///< ... and this many times more than from above is a ceiling
 };
 
+/// Ramp creases: where a ramp meets a floor, the floor's points along the crease line lie on
+/// both planes, and region growing gives the ramp a strip of them along the whole line, wider
+/// than the ramp (its boundary, its connection line and the floor's obstacle ring then reach
+/// past the ramp's sides and can close a passage beside it). The ramp keeps the crease points
+/// only over the width its points have just above the crease.
+struct CreaseConfig {
+  double min_height_m = 0.04;      ///< a ramp point closer than this to a floor's plane (or noise_factor times the floor's RMS, if more) is a crease point [m]
+  double noise_factor = 3.0;       ///< ... see min_height_m
+  double band_length_m = 0.6;      ///< the ramp's width at the crease: that of its points from that height on, this much further along its ascent [m]
+  int min_band_points = 10;        ///< a crease is trimmed only where that band holds at least this many points
+  double margin_m = 0.1;           ///< crease points up to this far beyond the band's width stay with the ramp [m]
+};
+
 struct BoundaryConfig {
   double expansion_m = 0.25;          ///< convex boundary pushed outward by this [m]
 };
@@ -151,6 +164,7 @@ struct CompilerConfig {
   LayerConfig layers;
   MergeConfig merge;
   CeilingConfig ceilings;
+  CreaseConfig creases;
   BoundaryConfig boundary;
   ConnectConfig connect;
   GridConfig grid;

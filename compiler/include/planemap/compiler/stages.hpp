@@ -69,6 +69,12 @@ int recoverLevelLayers(const AnalysedCloud& cloud, const LayerConfig& config, co
 /// badly as the plane, becomes a stair plane. Returns the flights found.
 int recoverSparseFlights(const AnalysedCloud& cloud, const StairConfig& config, ClassifiedPlanes* planes);
 
+/// Ramp creases: for each ramp and floor whose planes cross, the ramp's points within the
+/// crease height of the floor's plane that lie along the crease line beyond the width of the
+/// ramp's points just above it go to the floor (those joined to the floor's points by chains
+/// of points within `adjacency_m`; the rest are dropped). Returns the points taken from ramps.
+int trimRampCreases(const AnalysedCloud& cloud, const CreaseConfig& config, double adjacency_m, ClassifiedPlanes* planes);
+
 /// Merges coplanar adjacent traversable planes; then drops slab undersides (of two close
 /// parallel planes the lower, when the upper covers it). Returns planes merged and dropped.
 struct MergeCounts {
