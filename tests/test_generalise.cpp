@@ -21,7 +21,9 @@ namespace {
 // scan's density, and stair lines reaching past a flight's polygon, 82.8 %, 87.5 %, 62.2 %, 5,
 // 53.6 %, 150 of 156; with a narrow passage's room taken across slanted lines too (issue 15,
 // fourth session: seed 11's slanted door) 152 of 156; with sparse scans' flights found by their
-// shape (the shapes stage) 91.2 %, 88.7 %, 77.5 %, 6, 55.7 %, 158 of 162. A floor sits just
+// shape (the shapes stage) 91.2 %, 88.7 %, 77.5 %, 6, 55.7 %, 158 of 162; with the repair solve
+// repeated while the clearance is still crossed (issue 15, fifth session: seed 3's
+// s4_corridor_to_room1 plans) 159 of 162. A floor sits just
 // under its figure; the planned share has more room, since an optimisation near its iteration
 // limit may end either way on another machine.
 constexpr double kPlaneRecallFloor = 0.89;

@@ -29,6 +29,10 @@ double threadCpuMs() {
   return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
 }
 
+/// How many times a solution whose 50 Hz check finds a limit crossed is solved again with
+/// denser rows (Planner::optimise).
+constexpr int kMaxRepairSolves = 3;
+
 Vec2 toPlane(const Plane& p, const Vec3& world) { return (p.world_from_plane.inverse() * world).head<2>(); }
 
 }  // namespace
@@ -322,41 +326,50 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
     }
   };
   solve(oc, nullptr);
-  std::shared_ptr<const MsProblem> first_solved = solved;
-  // The dynamics rows sit at every dynamics_node_stride-th node; where the trajectory between
-  // them crosses a limit by more than repair_tolerance, solve again from this solution with
-  // rows at every node.
-  // If that solve does not finish (no convergence, or the deadline), the first solution stands.
+  // The rows sit at Simpson nodes (the dynamics rows at every dynamics_node_stride-th, the
+  // clearance rows at the even ones); between them the trajectory may cross a limit. Where the
+  // 50 Hz check finds one crossed by more than repair_tolerance, the problem is solved again
+  // from that solution with the crossed rows twice as dense, and again from that one while a
+  // limit is still crossed, up to kMaxRepairSolves times: where the clearance is crossed (a
+  // door whose best cells keep barely d_s, the bilinear field kinked at every cell edge, so the
+  // dip between two rows at the floor shrinks with their spacing) the Simpson intervals are
+  // doubled, the dynamics stride kept; where only a dynamics limit is, the dynamics rows go to
+  // every node (or, already there, the intervals are doubled). The variables do not depend on
+  // the intervals or the stride, so each solution carries over. Random building 2's yard_to_s2
+  // kept 1.04 % inside d_s between the rows of its first repair (32 intervals), at every stop.
+  // If a repair solve does not finish (no convergence, or the deadline), the solution before
+  // it stands.
   std::string repair_note;
-  // Where the clearance is crossed (between the even nodes that carry its rows: a door whose
-  // best cells keep barely d_s, the field kinked at every cell edge), the Simpson intervals are
-  // doubled instead, the dynamics rows kept at every second node (as dense as every node
-  // before): the variables do not depend on the intervals, so the solution carries over.
-  const bool clearance_crossed = 1.0 - result.check.min_esdf_ratio > oc.repair_tolerance &&
-                                 2 * oc.simpson_intervals <= kMaxSimpsonIntervals;
-  if (outcome.solved && (oc.dynamics_node_stride > 1 || clearance_crossed) &&
-      result.check.worstViolation() > oc.repair_tolerance) {
-    OptimizerConfig every_node = oc;
-    every_node.dynamics_node_stride = 1;
-    if (clearance_crossed) {
-      every_node.simpson_intervals = 2 * oc.simpson_intervals;
-      every_node.dynamics_node_stride = 2;
-    }
-    const PlanResult first_result = result;
-    const IpoptOutcome first_outcome = outcome;
-    solve(every_node, &first_outcome.x);
-    repair_note = clearance_crossed ? " (solved again with twice the nodes)" : " (solved again with rows at every node)";
+  OptimizerConfig rows = oc;
+  for (int repair = 0; repair < kMaxRepairSolves && outcome.solved && !outcome.timed_out &&
+                       result.check.worstViolation() > oc.repair_tolerance;
+       ++repair) {
+    const bool clearance_crossed = 1.0 - result.check.min_esdf_ratio > oc.repair_tolerance;
+    OptimizerConfig denser = rows;
+    if (clearance_crossed || rows.dynamics_node_stride == 1) denser.simpson_intervals = 2 * rows.simpson_intervals;
+    else denser.dynamics_node_stride = 1;
+    if (denser.simpson_intervals > kMaxSimpsonIntervals) break;  // as dense as the problem gets
+    const PlanResult before_result = result;
+    const IpoptOutcome before_outcome = outcome;
+    const std::shared_ptr<const MsProblem> before_solved = solved;
+    solve(denser, &before_outcome.x);
     if (!outcome.solved || outcome.timed_out) {
-      // The first solution stands, evaluated and within its deadline (checked below).
+      // The solution before stands, evaluated and within its deadline (checked below).
       const int iterations = outcome.iterations;
       const KktSolverStats kkt = outcome.kkt;
-      result = first_result;
-      outcome = first_outcome;
-      solved = first_solved;
+      result = before_result;
+      outcome = before_outcome;
+      solved = before_solved;
       outcome.iterations = iterations;
       outcome.kkt = kkt;
-      repair_note = " (a second solve with rows at every node did not finish)";
+      repair_note += " (a solve with denser rows did not finish)";
+      break;
     }
+    rows = denser;
+    const int node_factor = denser.simpson_intervals / oc.simpson_intervals;
+    repair_note = node_factor == 1   ? " (solved again with rows at every node)"
+                  : node_factor == 2 ? " (solved again with twice the nodes)"
+                                     : " (solved again with " + std::to_string(node_factor) + " times the nodes)";
   }
   result.iterations = outcome.iterations;
   result.kkt = outcome.kkt;

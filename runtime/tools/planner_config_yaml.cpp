@@ -54,7 +54,7 @@ const std::vector<Binding>& bindings() {
     PM_INT("optimizer.max_segments", optimizer.max_segments, 1, 1000000, "a route needing more segments is refused (problem_too_large) before its problem is built");
     PM_INT("optimizer.simpson_intervals", optimizer.simpson_intervals, 2, 64, "Simpson intervals per segment (even); constraints are imposed at its nodes");
     PM_INT("optimizer.dynamics_node_stride", optimizer.dynamics_node_stride, 1, 64, "speed, coupling, acceleration and stair rows at every this-th Simpson node (clearance rows at every even node)");
-    PM_REAL("optimizer.repair_tolerance", optimizer.repair_tolerance, 0.0, 1.0, "a 50 Hz check finding a limit crossed by more than this fraction solves again, from that solution, with rows at every node");
+    PM_REAL("optimizer.repair_tolerance", optimizer.repair_tolerance, 0.0, 1.0, "a 50 Hz check finding a limit crossed by more than this fraction solves again, from that solution, with the crossed rows twice as dense (the clearance: twice the Simpson intervals; a dynamics limit: its rows at every node), up to three times");
     PM_REAL("optimizer.check_tolerance", optimizer.check_tolerance, 0.0, 0.01, "a plan is ok only if every limit holds at 50 Hz to this fraction (at most 1 %); beyond it the status is constraint_violated and the message names the limit, by how much, when and where");
     PM_REAL("optimizer.jerk_weight_yaw", optimizer.jerk_weight_yaw, 0.0, 1e6, "W for the yaw jerk [s^5/rad^2]");
     PM_REAL("optimizer.jerk_weight_arc", optimizer.jerk_weight_arc, 0.0, 1e6, "W for the arc-length jerk [s^5/m^2]");

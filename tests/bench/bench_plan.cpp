@@ -245,10 +245,10 @@ int main(int argc, char** argv) {
     void (*apply)(rt::PlannerConfig*);
   };
   const Variant variants[] = {
-      {"default: analytic Hessian blocks with negative eigenvalues flipped, 16 Simpson intervals, dynamics rows at every 2nd node (every node if the 50 Hz check finds a limit crossed), 3 % margin", [](rt::PlannerConfig*) {}},
+      {"default: analytic Hessian blocks with negative eigenvalues flipped, 16 Simpson intervals, dynamics rows at every 2nd node (denser rows if the 50 Hz check finds a limit crossed), 3 % margin, stop after 2 stalled feasible iterates", [](rt::PlannerConfig*) {}},
       {"plain Hessian (indefinite; Ipopt corrects its inertia)", [](rt::PlannerConfig* c) { c->optimizer.convex_hessian = false; }},
       {"limited-memory BFGS Hessian", [](rt::PlannerConfig* c) { c->optimizer.exact_hessian = false; }},
-      {"stop after 2 stalled feasible iterates in a row, not 3 (stall_iterations 2; random building 2's yard_to_s2 then ends 1.03 % inside d_s)", [](rt::PlannerConfig* c) { c->optimizer.stall_iterations = 2; }},
+      {"stop after 3 stalled feasible iterates in a row, not 2 (stall_iterations 3, the default before)", [](rt::PlannerConfig* c) { c->optimizer.stall_iterations = 3; }},
       {"no repair solve", [](rt::PlannerConfig* c) { c->optimizer.repair_tolerance = 1.0; }},
       {"the clearance rows' curvature in the Hessian (the ESDF's second derivative over +-2 cells)", [](rt::PlannerConfig* c) { c->optimizer.esdf_curvature_stencil_cells = 2; }},
       {"8 Simpson intervals", [](rt::PlannerConfig* c) { c->optimizer.simpson_intervals = 8; }},

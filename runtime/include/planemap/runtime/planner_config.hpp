@@ -29,7 +29,8 @@ struct OptimizerConfig {
   double segment_length_m = 1.5;    ///< about this much path per polynomial segment [m]
   int dynamics_node_stride = 2;     ///< speed, coupling, acceleration and stair rows at every this-th node
   double repair_tolerance = 0.005;  ///< a 50 Hz check finding a limit crossed by more than this fraction
-                                    ///< solves again from that solution with rows at every node
+                                    ///< solves again from that solution with the crossed rows twice as
+                                    ///< dense, up to three times (Planner::optimise)
   double check_tolerance = 0.01;    ///< a plan is ok only if every limit holds at 50 Hz to this fraction;
                                     ///< beyond it the result is constraint_violated, naming which and where
   double max_segment_length_m = 2.0;  ///< no segment may grow longer than this [m]
@@ -72,7 +73,7 @@ struct OptimizerConfig {
   double guess_switch_turn_rad = 0.5;
   int max_iterations = 500;
   double stall_objective_change = 1e-3;  ///< stop once the objective changes by less than this fraction ...
-  int stall_iterations = 3;              ///< ... for this many feasible iterates in a row
+  int stall_iterations = 2;              ///< ... for this many feasible iterates in a row
   double tolerance = 1e-5;              ///< Ipopt's tol
   double constraint_tolerance = 1e-5;   ///< Ipopt's constr_viol_tol [m, normalised constraints]
   /// The clearance rows' curvature in the Hessian: the ESDF's second derivative by central
