@@ -5,8 +5,11 @@
 // that cannot start from the previous solution plans afresh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
+#include <vector>
 
 #include "compiled_scene.hpp"
 #include "plan_checks.hpp"
@@ -114,9 +117,10 @@ TEST(RuntimeReplan, AControlLoopAtTenHertzConvergesInAFewIterations) {
   }
 }
 
-// A warm replan stops after warm_stall_iterations stalled feasible iterates (2), not the cold
-// solve's stall_iterations (3): along the route each replan takes fewer iterations than with 3
-// in total, none more, and gives the same trajectory to 0.5 % of its duration.
+// A warm replan stops after warm_stall_iterations stalled feasible iterates (2; the cold solve's
+// stall_iterations was 3 until issue 15's fifth session, and is 2 now): along the route each
+// replan takes fewer iterations than with 3 in total, none more, and gives the same trajectory to
+// 0.5 % of its duration.
 TEST(RuntimeReplan, AWarmReplanStopsAfterItsOwnStallCount) {
   const auto& c = compiledScene("multilayer");
   PlannerConfig three;
@@ -140,6 +144,45 @@ TEST(RuntimeReplan, AWarmReplanStopsAfterItsOwnStallCount) {
     total3 += b.iterations;
   }
   EXPECT_LT(total2, total3);
+}
+
+// A warm replan holds the barrier at warm_mu_init (warm_monotone_barrier) instead of letting the
+// adaptive oracle choose it at every iteration: over a control loop at 10 Hz along multilayer's
+// low_to_high it takes no more iterations at the median and about as many in total (here 67
+// against 68), and each replan gives the adaptive one's trajectory to 0.5 % of its duration and
+// keeps every limit.
+TEST(RuntimeReplan, AWarmReplanHoldsItsBarrierParameter) {
+  const auto& c = compiledScene("multilayer");
+  PlannerConfig adaptive_config;
+  adaptive_config.optimizer.warm_monotone_barrier = false;
+  const Planner planner(c.map), adaptive(c.map, adaptive_config);
+  ASSERT_TRUE(planner.config().optimizer.warm_monotone_barrier);
+  const Query q = queryOf(c.scene.queries.front());
+  PlanResult current = planner.plan(q);
+  ASSERT_EQ(current.status, PlanStatus::kOk) << current.message;
+  std::vector<int> monotone_iterations, adaptive_iterations;
+  for (int i = 0; i < 20; ++i) {
+    const Query re = fromState(q, current.trajectory.sample(0.1));
+    const PlanResult a = planner.replan(re, current), b = adaptive.replan(re, current);
+    const std::string what = "replan " + std::to_string(i);
+    ASSERT_TRUE(a.warm_started && b.warm_started) << what;
+    ASSERT_EQ(a.status, PlanStatus::kOk) << what << ": " << a.message;
+    ASSERT_EQ(b.status, PlanStatus::kOk) << what << ": " << b.message;
+    checkPlan(c.map, re, a, planner.config(), what);
+    EXPECT_NEAR(a.duration_s, b.duration_s, 0.005 * b.duration_s) << what;
+    monotone_iterations.push_back(a.iterations);
+    adaptive_iterations.push_back(b.iterations);
+    current = a;
+  }
+  auto median = [](std::vector<int> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  auto total = [](const std::vector<int>& v) { return std::accumulate(v.begin(), v.end(), 0); };
+  std::printf("20 replans: the barrier held %d iterations (median %d), the adaptive one %d (median %d)\n",
+              total(monotone_iterations), median(monotone_iterations), total(adaptive_iterations), median(adaptive_iterations));
+  EXPECT_LE(median(monotone_iterations), median(adaptive_iterations));
+  EXPECT_LE(total(monotone_iterations), total(adaptive_iterations) * 11 / 10);
 }
 
 TEST(RuntimeReplan, PlansAfreshWhenThePreviousSolutionDoesNotApply) {

@@ -197,6 +197,11 @@ IpoptOutcome solveWithIpopt(const MsProblem& problem, const IpoptStart& start, c
     // has settled (the third that a cold solve waits for was the replan's median iteration, and
     // 1 in 4 of its instructions on multilayer low_to_high; docs/runtime.md).
     app->Options()->SetIntegerValue("acceptable_iter", config.warm_stall_iterations);
+    // Near a converged solution the adaptive barrier's quality-function search for μ (a
+    // golden-section search with extra solves, every iteration) costs more than it brings: with
+    // μ held at warm_mu_init the 60 replans at 10 Hz along multilayer low_to_high take 2
+    // iterations at the median instead of 3 (docs/runtime.md).
+    if (config.warm_monotone_barrier) app->Options()->SetStringValue("mu_strategy", "monotone");
   }
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.message = "Ipopt did not initialise";

@@ -86,6 +86,7 @@ const std::vector<Binding>& bindings() {
     PM_REAL("optimizer.kkt_pivot_tolerance", optimizer.kkt_pivot_tolerance, 0.0, 1e30, "a pivot of the condensed factorisation below this fraction of its row's largest entry fails it, and MUMPS factorises that matrix");
     PM_REAL("optimizer.warm_mu_init", optimizer.warm_mu_init, 1e-12, 1.0, "a warm-started replan (Planner::replan) starts Ipopt's barrier parameter here");
     PM_INT("optimizer.warm_stall_iterations", optimizer.warm_stall_iterations, 1, 1000, "a warm-started replan stops after this many feasible iterates in a row that change the objective by less than stall_objective_change (it starts from a converged solution)");
+    PM_BOOL("optimizer.warm_monotone_barrier", optimizer.warm_monotone_barrier, "a warm-started replan holds Ipopt's barrier parameter at warm_mu_init (the monotone strategy) instead of choosing it anew at every iteration (the adaptive quality-function oracle)");
     PM_REAL("optimizer.replan_max_offset_m", optimizer.replan_max_offset_m, 0.0, 10.0, "Planner::replan shifts the previous solution to the new start only when that start lies this close to the previous trajectory, on its plane [m]; otherwise it plans afresh");
     PM_REAL("optimizer.replan_max_yaw_offset_rad", optimizer.replan_max_yaw_offset_rad, 0.0, 3.2, "... and heads this close to the trajectory's heading there [rad]");
     PM_BOOL("optimizer.print_ipopt", optimizer.print_ipopt, "print Ipopt's own log");

@@ -341,11 +341,11 @@ int main(int argc, char** argv) {
   };
   std::printf("The robot drives 0.1 s along the current plan and replans from the state it reached (`Planner::replan`,\n"
               "the previous solution shifted to the new start), %zu times in a row; the default (a warm solve stops\n"
-              "after `warm_stall_iterations` = 2 stalled feasible iterates in a row) beside 3 (the cold solve's, and\n"
-              "the warm one's before), in the same run.\n\n",
+              "after `warm_stall_iterations` = 2 stalled feasible iterates in a row, its barrier held at `warm_mu_init`:\n"
+              "`warm_monotone_barrier`) beside 3 stalled iterates and beside the adaptive barrier (before), in the same run.\n\n",
               replan_wall.size());
   std::printf("| variant | replans | ok | warm-started | median wall [ms] | median CPU [ms] | mean CPU [ms] | iterations, median | iterations, mean |\n|---|---|---|---|---|---|---|---|---|\n");
-  std::printf("| default (warm_stall_iterations 2) | %zu | %d | %d | %.2f | %.2f | %.2f | %.0f | %.1f |\n", replan_wall.size(), replan_ok,
+  std::printf("| default (warm_stall_iterations 2, monotone barrier) | %zu | %d | %d | %.2f | %.2f | %.2f | %.0f | %.1f |\n", replan_wall.size(), replan_ok,
               warm, median(replan_wall), median(replan_cpu), mean(replan_cpu), median(replan_it), mean(replan_it));
   {
     rt::PlannerConfig c3;
@@ -354,6 +354,14 @@ int main(int argc, char** argv) {
     const ReplanFigures f3 = replanLoop(planner3, q, 60);
     std::printf("| warm_stall_iterations 3 | %zu | %d | %d | %.2f | %.2f | %.2f | %.0f | %.1f |\n", f3.wall.size(), f3.ok, f3.warm,
                 median(f3.wall), median(f3.cpu), mean(f3.cpu), median(f3.iterations), mean(f3.iterations));
+  }
+  {
+    rt::PlannerConfig adaptive;
+    adaptive.optimizer.warm_monotone_barrier = false;
+    const rt::Planner planner_adaptive(multilayer.map, adaptive);
+    const ReplanFigures fa = replanLoop(planner_adaptive, q, 60);
+    std::printf("| adaptive barrier (warm_monotone_barrier false) | %zu | %d | %d | %.2f | %.2f | %.2f | %.0f | %.1f |\n", fa.wall.size(),
+                fa.ok, fa.warm, median(fa.wall), median(fa.cpu), mean(fa.cpu), median(fa.iterations), mean(fa.iterations));
   }
 
   // Eight threads on one map against one: the same plans, serial and from 8 threads at once.

@@ -91,6 +91,8 @@ struct OptimizerConfig {
   bool print_ipopt = false;             ///< Ipopt's own log on stdout
   double warm_mu_init = 1e-5;           ///< a warm-started replan starts Ipopt's barrier here
   int warm_stall_iterations = 2;        ///< ... and stops after this many feasible, stalled iterates in a row
+  bool warm_monotone_barrier = true;    ///< ... and holds the barrier at warm_mu_init (Ipopt's monotone strategy)
+                                        ///< instead of choosing it anew at every iteration (the adaptive oracle)
   double replan_max_offset_m = 0.3;     ///< Planner::replan shifts the previous solution only when the start lies
                                         ///< this close to the previous trajectory (and on its plane) [m] ...
   double replan_max_yaw_offset_rad = 0.35;  ///< ... and heads this close to it [rad]; else it plans afresh
