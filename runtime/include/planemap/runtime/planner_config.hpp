@@ -29,7 +29,8 @@ struct OptimizerConfig {
   double segment_length_m = 1.5;    ///< about this much path per polynomial segment [m]
   int dynamics_node_stride = 2;     ///< speed, coupling, acceleration and stair rows at every this-th node
   double repair_tolerance = 0.005;  ///< a 50 Hz check finding a limit crossed by more than this fraction
-                                    ///< solves again from that solution with rows at every node
+                                    ///< solves again from that solution with the crossed rows twice as
+                                    ///< dense, up to three times (Planner::optimise)
   double check_tolerance = 0.01;    ///< a plan is ok only if every limit holds at 50 Hz to this fraction;
                                     ///< beyond it the result is constraint_violated, naming which and where
   double max_segment_length_m = 2.0;  ///< no segment may grow longer than this [m]
@@ -72,7 +73,7 @@ struct OptimizerConfig {
   double guess_switch_turn_rad = 0.5;
   int max_iterations = 500;
   double stall_objective_change = 1e-3;  ///< stop once the objective changes by less than this fraction ...
-  int stall_iterations = 3;              ///< ... for this many feasible iterates in a row
+  int stall_iterations = 2;              ///< ... for this many feasible iterates in a row
   double tolerance = 1e-5;              ///< Ipopt's tol
   double constraint_tolerance = 1e-5;   ///< Ipopt's constr_viol_tol [m, normalised constraints]
   /// The clearance rows' curvature in the Hessian: the ESDF's second derivative by central
@@ -90,6 +91,8 @@ struct OptimizerConfig {
   bool print_ipopt = false;             ///< Ipopt's own log on stdout
   double warm_mu_init = 1e-5;           ///< a warm-started replan starts Ipopt's barrier here
   int warm_stall_iterations = 2;        ///< ... and stops after this many feasible, stalled iterates in a row
+  bool warm_monotone_barrier = true;    ///< ... and holds the barrier at warm_mu_init (Ipopt's monotone strategy)
+                                        ///< instead of choosing it anew at every iteration (the adaptive oracle)
   double replan_max_offset_m = 0.3;     ///< Planner::replan shifts the previous solution only when the start lies
                                         ///< this close to the previous trajectory (and on its plane) [m] ...
   double replan_max_yaw_offset_rad = 0.35;  ///< ... and heads this close to it [rad]; else it plans afresh
