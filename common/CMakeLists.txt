@@ -16,6 +16,7 @@ planemap_add_library(common SOURCES
   src/sha256.cpp
   src/geometry.cpp
   src/map_explain.cpp
+  src/map_diff.cpp
   src/grid_search.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/map_layout_text.cpp")
 target_include_directories(planemap_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)

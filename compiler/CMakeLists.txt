@@ -57,7 +57,7 @@ if(PLANEMAP_THREEJS_DIR)
           DESTINATION "${CMAKE_INSTALL_DATADIR}/planemap/threejs")
 endif()
 
-add_executable(planemapc src/planemapc_main.cpp src/planemapc_explain.cpp)
+add_executable(planemapc src/planemapc_main.cpp src/planemapc_explain.cpp src/planemapc_diff.cpp)
 target_link_libraries(planemapc PRIVATE planemap_compiler nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)
   target_link_libraries(planemapc PRIVATE CLI11::CLI11)

@@ -108,6 +108,8 @@ if(TARGET planemap_runtime)
     planemap_add_test(test_runtime_narrow SOURCES test_runtime_narrow.cpp LIBS planemap_sweep)
     planemap_add_test(test_map_explain SOURCES test_map_explain.cpp compiled_scene.cpp
                       LIBS planemap::runtime planemap::compiler planemap_scenes)
+    planemap_add_test(test_map_diff SOURCES test_map_diff.cpp compiled_scene.cpp
+                      LIBS planemap::runtime planemap::compiler planemap_scenes)
     planemap_add_test(test_runtime_plan SOURCES test_runtime_plan.cpp compiled_scene.cpp plan_checks.cpp
                       LIBS planemap::runtime planemap::compiler planemap_scenes)
     planemap_add_test(test_runtime_robustness SOURCES test_runtime_robustness.cpp compiled_scene.cpp plan_checks.cpp

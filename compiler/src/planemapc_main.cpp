@@ -20,6 +20,7 @@
 #include "planemap/compiler/cloud_io.hpp"
 #include "file_output.hpp"
 #include "planemap/common/version_text.hpp"
+#include "planemapc_diff.hpp"
 #include "planemapc_explain.hpp"
 #include "planemap/common/guarded_main.hpp"
 
@@ -241,6 +242,16 @@ static int run(int argc, char** argv) {
   explain->add_flag("--json", json, "print JSON");
   explain->set_version_flag("--version", version);
 
+  std::string diff_old, diff_new;
+  CLI::App* diff = app.add_subcommand("diff", "what changed from one map of a building to another: planes and connections "
+                                              "added, removed or changed, and storeys that no longer reach each other; "
+                                              "exit 0 if every pair of storeys the old map joined is still joined, 2 if "
+                                              "not, 1 on an error");
+  diff->add_option("old", diff_old, "the old map file")->required();
+  diff->add_option("new", diff_new, "the new map file")->required();
+  diff->add_flag("--json", json, "print JSON");
+  diff->set_version_flag("--version", version);
+
   CLI::App* validate = app.add_subcommand("validate", "check a map file; exit 0 if it is good");
   validate->add_option("map", map_path, "map file")->required();
   validate->set_version_flag("--version", version);
@@ -359,6 +370,14 @@ static int run(int argc, char** argv) {
     if (!s.ok()) return fail(s.message());
     std::printf("%s", text.c_str());
     return joined ? 0 : 2;  // like diff: 0 joined, 2 not joined, 1 an error
+  }
+  if (diff->parsed()) {
+    std::string text;
+    int lost = 0;
+    const Status s = pc::diffCommand(diff_old, diff_new, json, &text, &lost);
+    if (!s.ok()) return fail(s.message());
+    std::printf("%s", text.c_str());
+    return lost > 0 ? 2 : 0;
   }
   if (validate->parsed()) {
     planemap::Map map;
