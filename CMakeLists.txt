@@ -30,6 +30,7 @@ find_package(HDF5 REQUIRED COMPONENTS C CXX)
 
 set(PLANEMAP_SCHEMA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/schemas")
 
+add_subdirectory(crypto)
 add_subdirectory(common)
 if(PLANEMAP_FUZZ)
   add_subdirectory(fuzz)

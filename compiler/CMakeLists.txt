@@ -44,7 +44,7 @@ target_include_directories(planemap_compiler SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} 
 target_compile_definitions(planemap_compiler PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(planemap_compiler
   PUBLIC planemap::common
-  PRIVATE ${PCL_LIBRARIES} CGAL::CGAL ${PLANEMAP_OPENCV_IMGCODECS} ${PLANEMAP_OPENCV_IMGPROC} ${PLANEMAP_OPENCV_CORE} yaml-cpp
+  PRIVATE planemap::crypto ${PCL_LIBRARIES} CGAL::CGAL ${PLANEMAP_OPENCV_IMGCODECS} ${PLANEMAP_OPENCV_IMGPROC} ${PLANEMAP_OPENCV_CORE} yaml-cpp
           nlohmann_json::nlohmann_json)
 
 include(${PROJECT_SOURCE_DIR}/cmake/PlanemapThreejs.cmake)

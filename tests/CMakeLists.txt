@@ -21,6 +21,7 @@ endfunction()
 
 planemap_add_test(test_map_io SOURCES test_map_io.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
 planemap_add_test(test_map_integrity SOURCES test_map_integrity.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
+planemap_add_test(test_map_signing SOURCES test_map_signing.cpp test_support.cpp LIBS planemap::common planemap::crypto)
 planemap_add_test(test_map_layout SOURCES test_map_layout.cpp LIBS planemap::common)
 planemap_add_test(test_map_hostile SOURCES test_map_hostile.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
 planemap_add_test(test_map_validate SOURCES test_map_validate.cpp test_support.cpp LIBS planemap::common)

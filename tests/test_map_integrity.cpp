@@ -31,6 +31,10 @@ std::vector<std::pair<haddr_t, haddr_t>> chunkRanges(const std::string& path) {
   std::vector<std::pair<haddr_t, haddr_t>> ranges;
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   EXPECT_GE(f, 0);
+  hsize_t userblock = 0;
+  const hid_t fcpl = H5Fget_create_plist(f);
+  H5Pget_userblock(fcpl, &userblock);
+  H5Pclose(fcpl);
   std::vector<std::string> datasets = {"/connections/planes", "/connections/endpoints", "/connections/status",
                                        "/graph/vertex_positions", "/graph/vertex_connection", "/graph/edge_vertices",
                                        "/graph/edge_plane", "/graph/edge_cost"};
@@ -50,7 +54,10 @@ std::vector<std::pair<haddr_t, haddr_t>> chunkRanges(const std::string& path) {
         unsigned mask = 0;
         haddr_t addr = 0;
         hsize_t size = 0;
-        if (H5Dget_chunk_info(ds, space, i, offset, &mask, &addr, &size) >= 0) ranges.emplace_back(addr, addr + size);
+        // HDF5 addresses count from the end of the userblock (the signature block of 1.3).
+        if (H5Dget_chunk_info(ds, space, i, offset, &mask, &addr, &size) >= 0) {
+          ranges.emplace_back(userblock + addr, userblock + addr + size);
+        }
       }
     }
     H5Sclose(space);
@@ -138,7 +145,12 @@ TEST_F(MapIntegrityTest, WritesTheLatestHdf5FormatWithTheContentHash) {
   ASSERT_GE(H5Aread(a, H5T_NATIVE_INT, version), 0);
   H5Aclose(a);
   EXPECT_EQ(version[0], 1);
-  EXPECT_EQ(version[1], 2);
+  EXPECT_EQ(version[1], kFormatVersionMinor);
+  const hid_t fcpl = H5Fget_create_plist(f);  // 1.3: the 512-byte signature block first
+  hsize_t userblock = 0;
+  ASSERT_GE(H5Pget_userblock(fcpl, &userblock), 0);
+  H5Pclose(fcpl);
+  EXPECT_EQ(userblock, kSignatureBlockBytes);
   const hid_t h = H5Aopen(f, "content_sha256", H5P_DEFAULT);
   ASSERT_GE(h, 0);
   const hid_t type = H5Aget_type(h);
@@ -262,7 +274,7 @@ TEST_F(MapIntegrityTest, FormatOneOneMapsStillLoad) {
 
 TEST_F(MapIntegrityTest, EveryByteFlippedInAFormatOneTwoMapIsRefusedOrChangesNothingRead) {
   const FlipCounts c = flipEveryByte(path_, makeTestMap(), kFormatVersionMinor);
-  print("format 1.2", c);
+  print("format 1.3 (unsigned)", c);
   EXPECT_EQ(c.changed_metadata, 0);
   EXPECT_EQ(c.changed_data, 0);
   // Flips were made in both parts, and most of each are refused (the rest fall in bytes no

@@ -253,6 +253,12 @@ TEST_F(MapIoTest, RefusesChecksumFailure) {
     hsize_t chunk_offset[2];
     unsigned filter_mask = 0;
     ASSERT_GE(H5Dget_chunk_info(ds, space, 0, chunk_offset, &filter_mask, &offset, &chunk_bytes), 0);
+    // HDF5 addresses count from the end of the userblock (the signature block of 1.3).
+    hsize_t userblock = 0;
+    const hid_t fcpl = H5Fget_create_plist(f);
+    ASSERT_GE(H5Pget_userblock(fcpl, &userblock), 0);
+    H5Pclose(fcpl);
+    offset += userblock;
     H5Sclose(space);
     H5Dclose(ds);
     H5Fclose(f);

@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include "planemap/common/map_io.hpp"
-#include "planemap/common/sha256.hpp"
+#include "planemap/crypto/sha256.hpp"
 
 namespace planemap {
 namespace {

@@ -197,6 +197,17 @@ void removeStaleTemporaries(const fs::path& dir, const fs::path& target) {
   }
 }
 
+/// The signature block of an unsigned map (schemas/pmap_v1.md): the tag, then zeros.
+bool writeUnsignedBlock(const std::string& path) {
+  std::string block(kSignatureBlockBytes, '\0');
+  const std::string tag = detail::signatureBlockTag();
+  block.replace(0, tag.size(), tag);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool ok = ::pwrite(fd, block.data(), block.size(), 0) == static_cast<ssize_t>(block.size());
+  return (::close(fd) == 0) && ok;
+}
+
 /// fsync of a closed file by path; true on success.
 bool syncFile(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -214,8 +225,9 @@ Status writeMap(const Map& map, const std::string& path, const MapWriteConfig& c
   if (config.deflate_level < 0 || config.deflate_level > 9) {
     return Status(StatusCode::kInvalidArgument, "deflate_level must be in 0..9");
   }
-  if (config.format_minor != 1 && config.format_minor != kFormatVersionMinor) {
-    return Status(StatusCode::kInvalidArgument, "format_minor must be 1 or " + std::to_string(kFormatVersionMinor));
+  if (config.format_minor < 1 || config.format_minor > kFormatVersionMinor) {
+    return Status(StatusCode::kInvalidArgument, "format_minor must be in 1.." + std::to_string(kFormatVersionMinor) + " (try " +
+                                                    std::to_string(kFormatVersionMinor) + ", the default)");
   }
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
@@ -235,9 +247,16 @@ Status writeMap(const Map& map, const std::string& path, const MapWriteConfig& c
     // store them): the same map gives the same bytes.
     H5::FileCreatPropList fcpl;
     H5Pset_obj_track_times(fcpl.getId(), 0);
+    // Format 1.3: HDF5 starts after a userblock, the signature block planemapc sign fills in.
+    const bool signable = config.format_minor >= kFirstSignableFormatMinor;
+    if (signable) fcpl.setUserblock(kSignatureBlockBytes);
     H5::H5File file(tmp, H5F_ACC_TRUNC, fcpl, fapl);
     writeContents(file, map, config);
     file.close();
+    if (signable && !writeUnsignedBlock(tmp)) {
+      fs::remove(tmp, ec);
+      return Status(StatusCode::kIoError, "cannot write '" + path + "': the signature block cannot be written");
+    }
   } catch (const H5::Exception& e) {
     fs::remove(tmp, ec);
     return Status(StatusCode::kIoError, "cannot write '" + path + "': " + e.getDetailMsg());
@@ -258,9 +277,11 @@ Status writeMap(const Map& map, const std::string& path, const MapWriteConfig& c
   return Status::Ok();
 }
 
-Map loadMapOrThrow(const std::string& path) {
+Map loadMapOrThrow(const std::string& path) { return loadMapOrThrow(path, MapReadOptions{}); }
+
+Map loadMapOrThrow(const std::string& path, const MapReadOptions& options) {
   Map map;
-  const Status s = readMap(path, &map);
+  const Status s = readMap(path, &map, options);
   if (!s.ok()) throw Error(s);
   return map;
 }

@@ -14,9 +14,11 @@
 #include <sstream>
 #include <system_error>
 
+#include "map_bytes.hpp"
 #include "map_hdf5.hpp"
 #include "planemap/common/map_io.hpp"
 #include "planemap/common/map_layout.hpp"
+#include "planemap/common/map_signature.hpp"
 
 namespace planemap {
 namespace {
@@ -208,7 +210,24 @@ std::size_t rowsOf(hid_t file, hid_t lapl, const std::string& path, long limit, 
   return static_cast<std::size_t>(dims[0]);
 }
 
-void readContents(hid_t file, hid_t lapl, const MapLimits& limits, Map* out) {
+/// From 1.3 the HDF5 bytes start after the 512-byte signature block (the userblock), whose
+/// tag, state and zero padding are checked whether or not a key is configured. `head`: the
+/// file's first bytes (up to the block's size).
+void checkUserblock(hid_t file, int minor, const std::string& head) {
+  if (minor < kFirstSignableFormatMinor) return;
+  const Hid fcpl(H5Fget_create_plist(file), H5Pclose);
+  hsize_t userblock = 0;
+  if (fcpl.id < 0 || H5Pget_userblock(fcpl.id, &userblock) < 0) failRead(StatusCode::kBadFormat, "its userblock cannot be read");
+  if (userblock != kSignatureBlockBytes) {
+    failRead(StatusCode::kBadFormat, "a format 1." + std::to_string(minor) + " map starts with a " +
+                                         std::to_string(kSignatureBlockBytes) + "-byte signature block; this file's HDF5 "
+                                         "userblock is " + std::to_string(userblock) + " bytes");
+  }
+  const Status s = detail::checkSignatureBlock(reinterpret_cast<const unsigned char*>(head.data()), head.size());
+  if (!s.ok()) throw ReadFailure{s};
+}
+
+void readContents(hid_t file, hid_t lapl, const MapLimits& limits, const std::string& head, Map* out) {
   checkLinks(file);
   const Hid root(H5Oopen(file, "/", lapl), H5Oclose);
   if (root.id < 0) failRead(StatusCode::kBadFormat, "the root group cannot be opened");
@@ -227,6 +246,7 @@ void readContents(hid_t file, hid_t lapl, const MapLimits& limits, Map* out) {
     }
     if (version[1] < 0) failRead(StatusCode::kBadFormat, "/:format_version has a negative minor version");
   }
+  checkUserblock(file, version[1], head);
   // From 1.2 the metadata is checksummed: HDF5's latest file format (superblock 2 or later)
   // and a content hash. A 1.0 or 1.1 file has neither and is read as before.
   const bool hashed = version[1] >= kFirstHashedFormatMinor;
@@ -388,20 +408,15 @@ void readContents(hid_t file, hid_t lapl, const MapLimits& limits, Map* out) {
   *out = std::move(map);
 }
 
-}  // namespace
-
-Status readMap(const std::string& path, Map* map, const MapLimits& limits) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return Status(StatusCode::kNotFound, path + ": no such file");
-  if (!fs::is_regular_file(path, ec)) return Status(StatusCode::kIoError, path + ": not a regular file");
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  if (H5Fis_hdf5(path.c_str()) <= 0) return Status(StatusCode::kBadFormat, path + ": not an HDF5 file");
+/// Opens `file` (made by `open`) and reads it, every failure a Status naming `path`.
+template <class Open>
+Status readOpened(const std::string& path, const Open& open, const MapLimits& limits, const std::string& head, Map* map) {
   try {
     const Hid fapl(detail::makeFileAccess(), H5Pclose);
     const Hid lapl(detail::makeLinkAccess(), H5Pclose);
-    const Hid file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id), H5Fclose);
+    const Hid file(open(fapl.id), H5Fclose);
     if (file.id < 0) return Status(StatusCode::kBadFormat, path + ": HDF5 file cannot be opened (truncated or corrupted)");
-    readContents(file.id, lapl.id, limits, map);
+    readContents(file.id, lapl.id, limits, head, map);
   } catch (const ReadFailure& f) {
     return Status(f.status.code(), path + ": " + f.status.message());
   } catch (const std::bad_alloc&) {
@@ -412,6 +427,62 @@ Status readMap(const std::string& path, Map* map, const MapLimits& limits) {
     return Status(StatusCode::kInternal, path + ": unknown failure while reading");
   }
   return Status::Ok();
+}
+
+/// The first bytes of a file, up to the signature block's size (fewer when it is shorter).
+std::string readHead(const std::string& path) {
+  std::string head(kSignatureBlockBytes, '\0');
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return {};
+  head.resize(std::fread(head.data(), 1, head.size(), f));
+  std::fclose(f);
+  return head;
+}
+
+}  // namespace
+
+namespace detail {
+
+Status readMapBytes(const std::string& path, const std::string& bytes, Map* map, const MapLimits& limits) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const auto open = [&](hid_t fapl) -> hid_t {
+    // HDF5's in-memory driver over a copy of the bytes: nothing is read from the file again.
+    if (H5Pset_fapl_core(fapl, 1 << 20, 0) < 0 ||
+        H5Pset_file_image(fapl, const_cast<char*>(bytes.data()), bytes.size()) < 0) {
+      return -1;
+    }
+    // The core driver refuses an image whose name opens on disk: name it inside the map,
+    // as if the map were a folder, which no file system lets open.
+    return H5Fopen((path + "/(in memory)").c_str(), H5F_ACC_RDONLY, fapl);
+  };
+  return readOpened(path, open, limits, bytes.substr(0, std::min(bytes.size(), kSignatureBlockBytes)), map);
+}
+
+}  // namespace detail
+
+Status readMap(const std::string& path, Map* map, const MapLimits& limits) {
+  MapReadOptions options;
+  options.limits = limits;
+  return readMap(path, map, options);
+}
+
+Status readMap(const std::string& path, Map* map, const MapReadOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return Status(StatusCode::kNotFound, path + ": no such file");
+  if (!fs::is_regular_file(path, ec)) return Status(StatusCode::kIoError, path + ": not a regular file");
+  if (options.trusted_key) {
+    // The signature first, over the bytes then parsed: no byte is read twice.
+    std::string bytes;
+    Status s = detail::readWholeFile(path, options.limits.max_file_bytes, "MapLimits::max_file_bytes", &bytes);
+    if (!s.ok()) return s;
+    s = detail::verifyMapSignature(path, bytes, *options.trusted_key);
+    if (!s.ok()) return s;
+    return detail::readMapBytes(path, bytes, map, options.limits);
+  }
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (H5Fis_hdf5(path.c_str()) <= 0) return Status(StatusCode::kBadFormat, path + ": not an HDF5 file");
+  const auto open = [&](hid_t fapl) { return H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl); };
+  return readOpened(path, open, options.limits, readHead(path), map);
 }
 
 }  // namespace planemap

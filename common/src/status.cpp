@@ -19,6 +19,9 @@ const char* toString(StatusCode code) {
     case StatusCode::kOutOfRange: return "out_of_range";
     case StatusCode::kNonFinite: return "non_finite";
     case StatusCode::kEmptyInput: return "empty_input";
+    case StatusCode::kNotSigned: return "not_signed";
+    case StatusCode::kUntrustedKey: return "untrusted_key";
+    case StatusCode::kSignatureMismatch: return "signature_mismatch";
     case StatusCode::kInternal: return "internal";
   }
   return "unknown";

@@ -12,6 +12,7 @@
 
 #include "planemap/common/map_io.hpp"
 #include "planemap/common/map_layout.hpp"
+#include "planemap/common/map_signature.hpp"
 #include "planemap/common/parameter_hint.hpp"
 #include "planemap/compiler/config_yaml.hpp"
 #include "planemap/compiler/pipeline.hpp"
@@ -173,6 +174,29 @@ nlohmann::json inspectJson(const std::string& path, const planemap::Map& map, co
   return j;
 }
 
+/// `planemapc sign MAP --key KEY`.
+int runSign(const std::string& map_path, const std::string& key_path) {
+  planemap::SecretKey key;
+  Status s = planemap::readSecretKeyFile(key_path, &key);
+  if (!s.ok()) return fail(s.message());
+  s = planemap::signMapFile(map_path, key);
+  if (!s.ok()) return fail(s.message());
+  std::printf("%s: signed by key %s\n", map_path.c_str(), planemap::keyId(key.publicKey()).c_str());
+  return 0;
+}
+
+/// `planemapc keygen KEY`: KEY (secret, mode 0600) and KEY.pub.
+int runKeygen(const std::string& secret_path, bool force) {
+  const std::string public_path = secret_path + ".pub";
+  planemap::PublicKey pub;
+  const Status s = planemap::generateKeyFiles(secret_path, public_path, force, &pub);
+  if (!s.ok()) return fail(s.message());
+  std::printf("key %s\n  secret: %s (mode 0600: keep it in the CI's secret store, never on a robot)\n"
+              "  public: %s (for planemap-plan --trusted-key on the robots)\n",
+              planemap::keyId(pub).c_str(), secret_path.c_str(), public_path.c_str());
+  return 0;
+}
+
 int runInspect(const std::string& path, bool json) {
   planemap::Map map;
   Status s = planemap::readMap(path, &map);
@@ -180,7 +204,12 @@ int runInspect(const std::string& path, bool json) {
   planemap::MapFileSizes sizes;
   s = planemap::mapFileSizes(path, &sizes);
   if (!s.ok()) return fail(s.message());
-  const nlohmann::json j = inspectJson(path, map, sizes);
+  planemap::MapSignatureInfo sig;
+  s = planemap::readMapSignatureInfo(path, &sig);
+  if (!s.ok()) return fail(s.message());
+  nlohmann::json j = inspectJson(path, map, sizes);
+  j["signature"] = {{"block", sig.has_block}, {"signed", sig.is_signed}};
+  if (sig.is_signed) j["signature"]["key_id"] = planemap::keyId(sig.signer);
   if (json) {
     std::printf("%s\n", j.dump(1).c_str());
     return 0;
@@ -188,6 +217,10 @@ int runInspect(const std::string& path, bool json) {
   std::printf("%s: %zu planes, %zu connections, %zu vertices, %zu edges, %.1f KB (planes %.1f KB)\n", path.c_str(),
               map.planes.size(), map.connections.size(), map.vertices.size(), map.edges.size(), sizes.total / 1024.0,
               sizes.planes / 1024.0);
+  std::printf("  %s\n", !sig.has_block  ? "unsigned (format 1.2 or older: no signature block)"
+                        : sig.is_signed ? ("signed by key " + planemap::keyId(sig.signer) + " (not checked here: "
+                                           "planemapc validate --trusted-key PUB checks it)").c_str()
+                                        : "unsigned (planemapc sign signs it)");
   for (const planemap::Plane& p : map.planes) {
     const planemap::Vec3 n = p.normal();
     std::printf("  plane %2d  %-5s  incl %5.1f deg  normal (%6.3f %6.3f %6.3f)  offset %7.3f m  safe %7.1f m^2  grid %dx%d\n",
@@ -241,9 +274,23 @@ static int run(int argc, char** argv) {
   explain->add_flag("--json", json, "print JSON");
   explain->set_version_flag("--version", version);
 
+  std::string trusted_key;
   CLI::App* validate = app.add_subcommand("validate", "check a map file; exit 0 if it is good");
   validate->add_option("map", map_path, "map file")->required();
+  validate->add_option("--trusted-key", trusted_key, "also require a signature by this public key (planemapc keygen's .pub)");
   validate->set_version_flag("--version", version);
+
+  std::string key_path;
+  bool force = false;
+  CLI::App* keygen = app.add_subcommand("keygen", "make an Ed25519 key pair for signing maps: KEY (secret, mode 0600) and KEY.pub");
+  keygen->add_option("key", key_path, "the secret key file to write; the public key goes to KEY.pub")->required();
+  keygen->add_flag("--force", force, "replace existing key files");
+  keygen->set_version_flag("--version", version);
+
+  CLI::App* sign = app.add_subcommand("sign", "sign a map in place with a secret key (robots load it with --trusted-key KEY.pub)");
+  sign->add_option("map", map_path, "map file (format 1.3, as planemapc build writes it)")->required();
+  sign->add_option("--key", key_path, "secret key file from planemapc keygen")->required();
+  sign->set_version_flag("--version", version);
 
   std::string render_dir, trajectory_path;
   CLI::App* render = app.add_subcommand(
@@ -360,12 +407,22 @@ static int run(int argc, char** argv) {
     std::printf("%s", text.c_str());
     return joined ? 0 : 2;  // like diff: 0 joined, 2 not joined, 1 an error
   }
+  if (keygen->parsed()) return runKeygen(key_path, force);
+  if (sign->parsed()) return runSign(map_path, key_path);
   if (validate->parsed()) {
+    planemap::MapReadOptions options;
+    if (!trusted_key.empty()) {
+      planemap::PublicKey key;
+      const Status k = planemap::readPublicKeyFile(trusted_key, &key);
+      if (!k.ok()) return fail(k.message());
+      options.trusted_key = key;
+    }
     planemap::Map map;
-    const Status s = planemap::readMap(map_path, &map);
+    const Status s = planemap::readMap(map_path, &map, options);
     if (!s.ok()) return fail(s.message());
-    std::printf("%s: valid planemap map v%d.%d, %zu planes\n", map_path.c_str(), planemap::kFormatVersionMajor,
-                planemap::kFormatVersionMinor, map.planes.size());
+    std::printf("%s: valid planemap map (this build reads up to v%d.%d), %zu planes%s\n", map_path.c_str(),
+                planemap::kFormatVersionMajor, planemap::kFormatVersionMinor, map.planes.size(),
+                options.trusted_key ? (", signed by the trusted key " + planemap::keyId(*options.trusted_key)).c_str() : "");
     return 0;
   }
   return 1;

@@ -1,7 +1,7 @@
-// The input-cloud digests: common's SHA-256 (which also hashes each map's contents).
+// The input-cloud digests: planemap::crypto's SHA-256 (libsodium), which also hashes each map's contents.
 #include <string>
 
-#include "planemap/common/sha256.hpp"
+#include "planemap/crypto/sha256.hpp"
 
 namespace planemap::compiler {
 

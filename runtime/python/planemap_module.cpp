@@ -249,12 +249,18 @@ py::dict sampleArray(const rt::Trajectory& traj, const py::array_t<double, py::a
   return d;
 }
 
-PyMap loadMap(const std::string& path) {
+PyMap loadMap(const std::string& path, const std::string& trusted_key_path) {
   auto map = std::make_shared<planemap::Map>();
   planemap::Status s;
   {
     py::gil_scoped_release release;
-    s = planemap::readMap(path, map.get());
+    planemap::MapReadOptions options;
+    if (!trusted_key_path.empty()) {
+      planemap::PublicKey key;
+      s = planemap::readPublicKeyFile(trusted_key_path, &key);
+      options.trusted_key = key;
+    }
+    if (s.ok()) s = planemap::readMap(path, map.get(), options);
   }
   if (!s.ok()) raise("MapError", s);
   return PyMap{map};
@@ -645,7 +651,7 @@ PYBIND11_MODULE(_planemap, m) {
            })
       .def_property_readonly("map", [](const PyPlanner& pl) { return PyMap{pl.map()}; });
 
-  m.def("_load_map", &loadMap, py::arg("path"));
+  m.def("_load_map", &loadMap, py::arg("path"), py::arg("trusted_key") = std::string());
   m.def("_compile", &compilePoints, py::arg("points"), py::arg("config_json"));
   m.def("_compile_files", &compileFiles, py::arg("paths"), py::arg("config_json"));
   m.def("_read_cloud", &readCloud, py::arg("path"));

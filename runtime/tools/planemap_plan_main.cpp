@@ -185,7 +185,7 @@ std::string planHint(const rt::PlanResult& r, const rt::Query& q, const planemap
 static int run(int argc, char** argv) {
   CLI::App app{"planemap-plan: plan a trajectory on a plane-graph map (.pmap)", "planemap-plan"};
   app.set_version_flag("--version", planemap::versionText("planemap-plan", true, false));
-  std::string map_path, start_text, goal_text, config_file, output;
+  std::string map_path, start_text, goal_text, config_file, output, trusted_key;
   std::vector<std::string> sets;
   double start_v = 0.0, start_omega = 0.0, rate_hz = 20.0, deadline_ms = 0.0;
   bool json = false, print_config = false, markdown = false;
@@ -195,6 +195,8 @@ static int run(int argc, char** argv) {
   app.add_option("--start-v", start_v, "current forward speed, for replanning while moving [m/s]");
   app.add_option("--start-omega", start_omega, "current turn rate [rad/s]");
   app.add_option("--deadline-ms", deadline_ms, "give up (status timed_out) after this long; 0 = no deadline");
+  app.add_option("--trusted-key", trusted_key,
+                 "load the map only if this public key signed it (planemapc keygen's .pub; docs/signing.md)");
   app.add_option("--config", config_file, "planner config YAML (see docs/parameters-runtime.md)");
   app.add_option("--set", sets, "override one parameter: key=value (repeatable)");
   app.add_option("-o,--output", output, "write the sampled trajectory: .csv or .json");
@@ -242,8 +244,15 @@ static int run(int argc, char** argv) {
   query.start_v_mps = start_v;
   query.start_omega_radps = start_omega;
 
+  planemap::MapReadOptions read_options;
+  if (!trusted_key.empty()) {
+    planemap::PublicKey key;
+    const Status k = planemap::readPublicKeyFile(trusted_key, &key);
+    if (!k.ok()) return fail("--trusted-key: " + k.message());
+    read_options.trusted_key = key;
+  }
   planemap::Map map;
-  const Status loaded = planemap::readMap(map_path, &map);
+  const Status loaded = planemap::readMap(map_path, &map, read_options);
   if (!loaded.ok()) return fail(loaded.message());
   if (deadline_ms > 0.0)
     query.deadline = std::chrono::steady_clock::now() +

@@ -77,4 +77,35 @@ check "start off every plane: no hint" '! "$plan" "$dir/p.pmap" --start 500,500,
 hint=$("$plan" "$dir/p.pmap" "${Q[@]}" --deadline-ms 5 --json)
 check "timed out: --json carries the hint" 'printf "%s" "$hint" | grep -q "\"hint\":\"try --deadline-ms 20\""'
 
+# Signed maps (docs/signing.md): keygen on CI, sign after the build, --trusted-key on the robot.
+"$planemapc" keygen "$dir/ci" > "$dir/keygen.log"; rc=$?
+check "keygen writes the secret (mode 600) and the .pub" '[ $rc -eq 0 ] && [ "$(stat -c %a "$dir/ci")" = 600 ] && [ -s "$dir/ci.pub" ] && grep -q "^key [0-9a-f]\{16\}$" "$dir/keygen.log"'
+err=$("$planemapc" keygen "$dir/ci" 2>&1); rc=$?
+check "keygen never replaces a key without --force" '[ $rc -ne 0 ] && printf "%s" "$err" | grep -q -- "--force"'
+"$planemapc" keygen "$dir/other" > /dev/null
+cp "$dir/p.pmap" "$dir/s.pmap"
+out=$("$planemapc" sign "$dir/s.pmap" --key "$dir/ci"); rc=$?
+check "sign says which key signed" '[ $rc -eq 0 ] && printf "%s" "$out" | grep -q "s.pmap: signed by key $(sed -n "s/^key //p" "$dir/keygen.log")"'
+check "the signed map plans with its key" '"$plan" "$dir/s.pmap" "${Q[@]}" --trusted-key "$dir/ci.pub" | grep -q "^status: ok"'
+check "the signed map plans without a key" '"$plan" "$dir/s.pmap" "${Q[@]}" | grep -q "^status: ok"'
+check "validate --trusted-key accepts it" '"$planemapc" validate "$dir/s.pmap" --trusted-key "$dir/ci.pub" | grep -q "signed by the trusted key"'
+check "inspect names the signer" '"$planemapc" inspect "$dir/s.pmap" | grep -q "signed by key"'
+expect_error "unsigned map with a trusted key" 1 "p.pmap: refused: not signed" "$dir/p.pmap" "${Q[@]}" --trusted-key "$dir/ci.pub"
+cp "$dir/p.pmap" "$dir/o.pmap"
+"$planemapc" sign "$dir/o.pmap" --key "$dir/other" > /dev/null
+expect_error "map signed by another key" 1 "o.pmap: refused: signed by key [0-9a-f]*, not by the trusted key" "$dir/o.pmap" "${Q[@]}" --trusted-key "$dir/ci.pub"
+cp "$dir/s.pmap" "$dir/t.pmap"
+mid=$(( $(stat -c %s "$dir/t.pmap") / 2 ))
+byte=$(od -An -tu1 -j $mid -N1 "$dir/t.pmap" | tr -d ' ')
+printf "\\x$(printf %02x $(( byte ^ 1 )))" | dd of="$dir/t.pmap" bs=1 seek=$mid conv=notrunc 2>/dev/null
+expect_error "a byte changed after signing" 1 "t.pmap: refused: its bytes changed after signing" "$dir/t.pmap" "${Q[@]}" --trusted-key "$dir/ci.pub"
+head -c $(( $(stat -c %s "$dir/s.pmap") - 10 )) "$dir/s.pmap" > "$dir/cut2.pmap"
+expect_error "truncated after signing" 1 "truncated or appended to" "$dir/cut2.pmap" "${Q[@]}" --trusted-key "$dir/ci.pub"
+expect_error "a secret key given as the trusted key" 1 "this is a secret key" "$dir/s.pmap" "${Q[@]}" --trusted-key "$dir/ci"
+err=$("$planemapc" sign "$dir/s.pmap" --key "$dir/ci.pub" 2>&1); rc=$?
+check "sign with the public key: refused, saying so" '[ $rc -ne 0 ] && printf "%s" "$err" | grep -q "this is a public key"'
+chmod 644 "$dir/ci"
+err=$("$planemapc" sign "$dir/s.pmap" --key "$dir/ci" 2>&1); rc=$?
+check "sign with a secret others may read: refused with the chmod to run" '[ $rc -ne 0 ] && printf "%s" "$err" | grep -q "chmod 600"'
+
 [ $fails -eq 0 ] && echo "all planemap-plan CLI checks passed" || { echo "$fails planemap-plan CLI checks failed"; exit 1; }

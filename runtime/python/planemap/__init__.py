@@ -64,9 +64,14 @@ def _config_json(config):
     return _json.dumps(nested)
 
 
-def load_map(path):
-    """Reads and validates a .pmap file. Raises planemap.MapError naming the dataset and rule."""
-    return _planemap._load_map(str(path))
+def load_map(path, trusted_key=None):
+    """Reads and validates a .pmap file. Raises planemap.MapError naming the dataset and rule.
+
+    trusted_key: a public key file (planemapc keygen's .pub): the map then loads only if that
+    key signed it; an unsigned map, one signed by another key and one whose bytes changed
+    after signing raise planemap.MapError with status "not_signed", "untrusted_key" or
+    "signature_mismatch" (docs/signing.md)."""
+    return _planemap._load_map(str(path), "" if trusted_key is None else str(trusted_key))
 
 
 def compile(points, config=None):

@@ -134,6 +134,7 @@ struct MapLimits {
   long max_vertices = 1000000;            ///< V
   long max_edges = 10000000;              ///< E
   long max_string_bytes = 16L << 20;      ///< any string attribute [bytes]
+  long max_file_bytes = 4L << 30;         ///< the whole file, when it is read into memory to check its signature [bytes]
   double max_abs_coordinate_m = 1e7;      ///< any world or plane coordinate, UTM included [m]
   double min_resolution_m = 1e-4;         ///< grid cell edge [m]
   double max_resolution_m = 10.0;         ///< grid cell edge [m]

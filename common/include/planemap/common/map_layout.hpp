@@ -9,9 +9,12 @@
 namespace planemap {
 
 constexpr int kFormatVersionMajor = 1;
-constexpr int kFormatVersionMinor = 2;
+constexpr int kFormatVersionMinor = 3;
 /// The first minor version written in HDF5's latest file format with /:content_sha256.
 constexpr int kFirstHashedFormatMinor = 2;
+/// The first minor version with the 512-byte signature block (the HDF5 userblock) that
+/// `planemapc sign` fills in (map_signature.hpp).
+constexpr int kFirstSignableFormatMinor = 3;
 constexpr const char* kFormatTag = "planemap";
 
 enum class LayoutKind { kAttribute, kGroup, kDataset };

@@ -20,6 +20,9 @@ enum class StatusCode {
   kOutOfRange,          ///< an index that points outside its table
   kNonFinite,           ///< a NaN or infinite value where a finite one is required
   kEmptyInput,          ///< an input with nothing usable in it
+  kNotSigned,           ///< a trusted key is configured and the map carries no signature
+  kUntrustedKey,        ///< a map signed by another key than the trusted one
+  kSignatureMismatch,   ///< a signed map whose bytes changed after signing
   kInternal,            ///< a bug: reported, never expected
 };
 
