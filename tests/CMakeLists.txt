@@ -30,6 +30,9 @@ planemap_add_test(test_grid_search SOURCES test_grid_search.cpp LIBS planemap::c
 planemap_add_test(test_scenes SOURCES test_scenes.cpp LIBS planemap_scenes)
 planemap_add_test(test_random_building SOURCES test_random_building.cpp LIBS planemap_scenes)
 
+# The include rules (docs/architecture.md): libsodium in crypto/ alone, common on Eigen + HDF5.
+add_test(NAME dependency_rules COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_dependency_rules.sh" "${PROJECT_SOURCE_DIR}")
+
 # Command-line behaviour and the installed package, as a user meets them.
 add_test(NAME cli_scenes COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_scenes_cli.sh" $<TARGET_FILE:planemap-scenes>)
 add_test(NAME install_consumer COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh"

@@ -161,6 +161,36 @@ def test_bad_map_files_raise(tmp_path, platform):
     assert "no_such_dir" in e.value.message
 
 
+def test_load_map_with_a_trusted_key(tmp_path, platform, planemapc_bin):
+    """load_map(trusted_key=): only maps signed by that key load (docs/signing.md)."""
+    _, path, unsigned = platform
+    for name in ("ci", "other"):
+        subprocess.run([planemapc_bin, "keygen", str(tmp_path / name)], check=True, capture_output=True)
+    signed = tmp_path / "signed.pmap"
+    signed.write_bytes(open(path, "rb").read())
+    subprocess.run([planemapc_bin, "sign", str(signed), "--key", str(tmp_path / "ci")], check=True, capture_output=True)
+    m = planemap.load_map(signed, trusted_key=tmp_path / "ci.pub")
+    assert len(m.planes) == len(unsigned.planes) > 0
+    np.testing.assert_array_equal(m.planes[0].esdf, unsigned.planes[0].esdf)
+    planemap.load_map(signed)  # no key: loads
+    planemap.load_map(path)    # unsigned, no key: loads
+
+    def refused(p, key, status, text):
+        with pytest.raises(planemap.MapError) as e:
+            planemap.load_map(p, trusted_key=key)
+        assert e.value.status == status, e.value.message
+        assert text in e.value.message and "\n" not in e.value.message
+
+    refused(path, tmp_path / "ci.pub", "not_signed", "refused: not signed")
+    refused(signed, tmp_path / "other.pub", "untrusted_key", "not by the trusted key")
+    tampered = tmp_path / "tampered.pmap"
+    data = bytearray(signed.read_bytes())
+    data[len(data) // 2] ^= 1
+    tampered.write_bytes(bytes(data))
+    refused(tampered, tmp_path / "ci.pub", "signature_mismatch", "changed after signing")
+    refused(signed, tmp_path / "ci", "invalid_argument", "this is a secret key")
+
+
 def test_bad_compile_inputs_raise(platform):
     with pytest.raises(planemap.InputError) as e:
         planemap.compile(np.zeros((10, 2)))
