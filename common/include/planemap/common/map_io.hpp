@@ -33,7 +33,8 @@ Status writeMap(const Map& map, const std::string& path, const MapWriteConfig& c
 /// and units; every declared size against `limits` and every dataset's dtype, shape, layout
 /// (no virtual datasets, no external storage), filters and written storage before anything
 /// is allocated; checksums; then validateMap() and, from format 1.2, the content hash (a map
-/// whose contents differ from the hash is `checksum_failed`). Never throws: on failure `map` is untouched
+/// whose contents differ from the hash is `checksum_failed`); from format 1.3 a well-formed
+/// signature block (its signature is checked only with MapReadOptions::trusted_key). Never throws: on failure `map` is untouched
 /// and the message names the file, the dataset or attribute and the rule.
 Status readMap(const std::string& path, Map* map, const MapLimits& limits = {});
 
@@ -49,6 +50,7 @@ struct MapReadOptions {
 };
 
 /// readMap with options: the limits and, optionally, the one key whose signature a map must carry.
+/// (Pass MapLimits or MapReadOptions by name: `readMap(path, &map, {})` is ambiguous.)
 Status readMap(const std::string& path, Map* map, const MapReadOptions& options);
 
 /// The content hash of format 1.2: SHA-256 over a fixed serialisation of everything readMap
