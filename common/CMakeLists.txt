@@ -16,6 +16,7 @@ planemap_add_library(common SOURCES
   src/map_validate.cpp
   src/map_hash.cpp
   src/map_signature.cpp
+  src/map_bytes.cpp
   src/geometry.cpp
   src/map_explain.cpp
   src/grid_search.cpp

@@ -1,7 +1,7 @@
 #pragma once
-// Whole-file helpers of the map I/O (private to planemap::common): reading a file into memory,
-// replacing one atomically, and reading a map from bytes already in memory (map_read.cpp),
-// so that the bytes whose signature was checked are the bytes parsed.
+// Whole-file helpers of the map I/O, private to planemap::common: reading a file into memory
+// and replacing one atomically (map_bytes.cpp), and reading a map from bytes already in memory
+// (map_read.cpp), so that the bytes whose signature was checked are the bytes parsed.
 #include <string>
 #include <sys/types.h>
 
