@@ -1,5 +1,5 @@
 // Signed maps and key files (see map_signature.hpp; the block's layout: schemas/pmap_v1.md,
-// "Signature block"). Knows nothing of HDF5 or libsodium: planemap::crypto signs and verifies.
+// "The signature block"). Knows nothing of HDF5 or libsodium: planemap::crypto signs and verifies.
 #include "planemap/common/map_signature.hpp"
 
 #include <fcntl.h>
