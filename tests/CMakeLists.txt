@@ -21,6 +21,7 @@ endfunction()
 
 planemap_add_test(test_map_io SOURCES test_map_io.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
 planemap_add_test(test_map_integrity SOURCES test_map_integrity.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
+planemap_add_test(test_map_signing SOURCES test_map_signing.cpp test_support.cpp LIBS planemap::common planemap::crypto)
 planemap_add_test(test_map_layout SOURCES test_map_layout.cpp LIBS planemap::common)
 planemap_add_test(test_map_hostile SOURCES test_map_hostile.cpp test_support.cpp LIBS planemap::common hdf5::hdf5)
 planemap_add_test(test_map_validate SOURCES test_map_validate.cpp test_support.cpp LIBS planemap::common)
@@ -28,6 +29,9 @@ planemap_add_test(test_geometry SOURCES test_geometry.cpp LIBS planemap::common)
 planemap_add_test(test_grid_search SOURCES test_grid_search.cpp LIBS planemap::common)
 planemap_add_test(test_scenes SOURCES test_scenes.cpp LIBS planemap_scenes)
 planemap_add_test(test_random_building SOURCES test_random_building.cpp LIBS planemap_scenes)
+
+# The include rules (docs/architecture.md): libsodium in crypto/ alone, common on Eigen + HDF5.
+add_test(NAME dependency_rules COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_dependency_rules.sh" "${PROJECT_SOURCE_DIR}")
 
 # Command-line behaviour and the installed package, as a user meets them.
 add_test(NAME cli_scenes COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_scenes_cli.sh" $<TARGET_FILE:planemap-scenes>)
