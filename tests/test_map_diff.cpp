@@ -79,12 +79,9 @@ TEST(MapDiff, ARemovedPlaneAndAShrunkenOneAreReported) {
   const int gone = static_cast<int>(changed.planes.size()) - 1;
   Map without = changed;
   without.planes.pop_back();
-  std::vector<int> new_conn(changed.connections.size(), -1);
   without.connections.clear();
-  for (std::size_t c = 0; c < changed.connections.size(); ++c) {
-    if (changed.connections[c].plane_a == gone || changed.connections[c].plane_b == gone) continue;
-    new_conn[c] = static_cast<int>(without.connections.size());
-    without.connections.push_back(changed.connections[c]);
+  for (const Connection& c : changed.connections) {
+    if (c.plane_a != gone && c.plane_b != gone) without.connections.push_back(c);
   }
   without.vertices.clear();
   without.edges.clear();  // the graph is not compared plane by plane: cleared, every storey pair is lost

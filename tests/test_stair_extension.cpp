@@ -96,29 +96,37 @@ TEST(StairExtension, AStaircaseBeyondAGapOfMoreThanAStepAndAHalfIsNotTaken) {
   EXPECT_GE(taken, static_cast<int>(0.95 * static_cast<double>(t.lower.size())));
 }
 
-TEST(StairExtension, TheFloorsEdgeAtTheFootIsNotTakenForAStep) {
-  // All steps in the flight; a floor before it (z = 0, x < -0.1) and the floor's edge by the
-  // first riser in the clutter (x in [-0.1, 0), where the staircase continued down would put
-  // the tread below the first): that edge is the floor's.
-  Scene s = scene(0, {});
-  std::mt19937 rng(5);
-  std::normal_distribution<double> noise(0.0, 0.005);
-  PlaneCandidate floor;
-  floor.kind = PlaneKind::kFloor;
-  std::vector<int> edge;
-  for (double x = -1.5; x < 0.0; x += kSpacing) {
-    for (double y = 0.0; y <= kWidth; y += kSpacing) {
-      s.cloud.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(noise(rng)));
-      const int i = static_cast<int>(s.cloud.points.size() - 1);
-      (x < -0.1 ? floor.indices : edge).push_back(i);
+TEST(StairExtension, ClutterAtALevelPlanesHeightBesideItIsNotTaken) {
+  // Steps 0-2 in the clutter, and a level plane (a landing's edge, say) at step 1's tread height
+  // right beside that tread: the tread's points next to it are the level plane's, the rest of
+  // the three steps the flight's.
+  Scene s = scene(3, {});
+  PlaneCandidate level;
+  level.kind = PlaneKind::kFloor;
+  for (double x = kRun; x < 2 * kRun; x += kSpacing) {
+    for (double y = kWidth + kSpacing; y < kWidth + 1.0; y += kSpacing) {
+      s.cloud.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(2 * kRise));
+      level.indices.push_back(static_cast<int>(s.cloud.points.size() - 1));
     }
   }
-  detail::fitPlane(s.cloud, &floor);
-  s.planes.clutter.insert(s.planes.clutter.end(), edge.begin(), edge.end());
-  s.planes.traversable.insert(s.planes.traversable.begin(), floor);
+  detail::fitPlane(s.cloud, &level);
+  s.planes.traversable.insert(s.planes.traversable.begin(), level);
   detail::extendFlightsAlongTheirStaircases(s.cloud, StairConfig{}, 1, &s.planes);
   const std::set<int> flight(s.planes.traversable[1].indices.begin(), s.planes.traversable[1].indices.end());
-  for (int i : edge) EXPECT_EQ(flight.count(i), 0u) << "the floor's edge joined the flight";
+  int beside = 0, away = 0, away_taken = 0;
+  for (int i : s.lower) {
+    const Eigen::Vector3f& p = s.cloud.points[static_cast<std::size_t>(i)];
+    const bool on_step1_tread = p.x() >= kRun && p.x() < 2 * kRun && std::abs(p.z() - 2 * kRise) < 0.02;
+    if (on_step1_tread && p.y() > kWidth - 0.08) {  // within 0.1 m of the level plane's first row
+      ++beside;
+      EXPECT_EQ(flight.count(i), 0u) << "a point beside the level plane at its height joined the flight";
+    } else if (!on_step1_tread) {
+      ++away;
+      away_taken += flight.count(i) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(beside, 5);
+  EXPECT_GE(away_taken, static_cast<int>(0.95 * away));
 }
 
 TEST(StairExtension, AFlatPlaneIsNotAStaircaseToExtend) {

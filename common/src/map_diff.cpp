@@ -20,6 +20,9 @@ double safeArea(const Plane& p) {
   return static_cast<double>(n) * p.grid.resolution_m * p.grid.resolution_m;
 }
 
+/// The plane's centre along the map's up (a tilted scan's map keeps the cloud's frame) [m].
+double heightAlongUp(const Map& map, const Plane& p) { return map.meta.up.normalized().dot(p.world_from_plane.translation()); }
+
 double angleDeg(const Vec3& a, const Vec3& b) { return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) / kDeg; }
 
 /// The fraction of a's Safe cells (up to kMaxOverlapSamples of them, evenly spread) whose
@@ -46,7 +49,8 @@ double overlap(const Plane& a, const Plane& b) {
 }
 
 /// old plane -> new plane (-1: none), one to one, best overlap first.
-std::vector<int> matchPlanes(const Map& a, const Map& b, const DiffConfig& config) {
+std::vector<int> matchPlanes(const Map& a, const Map& b, const std::vector<double>& area_a, const std::vector<double>& area_b,
+                             const DiffConfig& config) {
   struct Candidate {
     double score;
     int i, j;
@@ -61,7 +65,7 @@ std::vector<int> matchPlanes(const Map& a, const Map& b, const DiffConfig& confi
       const double off_ba = std::abs(pb.normal().dot(pa.world_from_plane.translation()) - pb.offset());
       if (std::max(off_ab, off_ba) > config.max_offset_m) continue;
       // The smaller plane's cells on the larger one's.
-      const bool a_smaller = safeArea(pa) <= safeArea(pb);
+      const bool a_smaller = area_a[i] <= area_b[j];
       const double o = a_smaller ? overlap(pa, pb) : overlap(pb, pa);
       if (o >= config.min_overlap) candidates.push_back({o, static_cast<int>(i), static_cast<int>(j)});
     }
@@ -85,7 +89,7 @@ PlaneChange planeChange(const Map& a, int i, const Map& b, int j) {
   c.new_plane = j;
   const Plane& ref = i >= 0 ? a.planes[static_cast<std::size_t>(i)] : b.planes[static_cast<std::size_t>(j)];
   c.kind = ref.kind;
-  c.height_m = ref.world_from_plane.translation().z();
+  c.height_m = heightAlongUp(i >= 0 ? a : b, ref);
   if (i >= 0) c.old_area_m2 = safeArea(a.planes[static_cast<std::size_t>(i)]);
   if (j >= 0) c.new_area_m2 = safeArea(b.planes[static_cast<std::size_t>(j)]);
   if (i >= 0 && j >= 0) c.normal_change_deg = angleDeg(a.planes[static_cast<std::size_t>(i)].normal(), b.planes[static_cast<std::size_t>(j)].normal());
@@ -114,7 +118,10 @@ bool MapDiff::any_change() const {
 
 MapDiff diffMaps(const Map& old_map, const Map& new_map, const DiffConfig& config) {
   MapDiff d;
-  const std::vector<int> match = matchPlanes(old_map, new_map, config);
+  std::vector<double> old_area, new_area;
+  for (const Plane& p : old_map.planes) old_area.push_back(safeArea(p));
+  for (const Plane& p : new_map.planes) new_area.push_back(safeArea(p));
+  const std::vector<int> match = matchPlanes(old_map, new_map, old_area, new_area, config);
   std::vector<bool> matched_new(new_map.planes.size(), false);
   for (std::size_t i = 0; i < old_map.planes.size(); ++i) {
     const int j = match[i];
@@ -177,13 +184,12 @@ MapDiff diffMaps(const Map& old_map, const Map& new_map, const DiffConfig& confi
 
   // Storeys: the old map's large floors, lowest first, and which reach which in each map.
   std::vector<int> storeys;
-  for (const Plane& p : old_map.planes) {
-    if (p.kind == PlaneKind::kFloor && safeArea(p) >= config.storey_min_area_m2) storeys.push_back(p.id);
+  for (std::size_t i = 0; i < old_map.planes.size(); ++i) {
+    const Plane& p = old_map.planes[i];
+    if (p.kind == PlaneKind::kFloor && old_area[i] >= config.storey_min_area_m2) storeys.push_back(static_cast<int>(i));
   }
-  std::sort(storeys.begin(), storeys.end(), [&](int x, int y) {
-    return old_map.planes[static_cast<std::size_t>(x)].world_from_plane.translation().z() <
-           old_map.planes[static_cast<std::size_t>(y)].world_from_plane.translation().z();
-  });
+  auto heightOf = [&](int i) { return heightAlongUp(old_map, old_map.planes[static_cast<std::size_t>(i)]); };
+  std::sort(storeys.begin(), storeys.end(), [&](int x, int y) { return heightOf(x) < heightOf(y); });
   for (std::size_t s = 0; s < storeys.size(); ++s) {
     const int a = storeys[s];
     const std::set<int> old_reach = reachablePlanes(old_map, a);
@@ -193,8 +199,8 @@ MapDiff diffMaps(const Map& old_map, const Map& new_map, const DiffConfig& confi
       StoreyReach r;
       r.old_a = a, r.old_b = storeys[t];
       r.new_a = na, r.new_b = match[static_cast<std::size_t>(storeys[t])];
-      r.height_a_m = old_map.planes[static_cast<std::size_t>(a)].world_from_plane.translation().z();
-      r.height_b_m = old_map.planes[static_cast<std::size_t>(storeys[t])].world_from_plane.translation().z();
+      r.height_a_m = heightOf(a);
+      r.height_b_m = heightOf(storeys[t]);
       r.old_joined = old_reach.count(r.old_b) > 0;
       r.new_joined = r.new_a >= 0 && r.new_b >= 0 && new_reach.count(r.new_b) > 0;
       d.storeys.push_back(r);

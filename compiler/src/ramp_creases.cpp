@@ -11,9 +11,11 @@
 // a wall, closes. The ramp's true width at the crease is that of its points just off the
 // floor's plane (clear of the floor's noise, still close to the line); crease points beyond it
 // are the floor's.
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "planemap/compiler/stages.hpp"
@@ -27,6 +29,8 @@ constexpr double kMinCreaseAngleRad = 3.0 * detail::kDeg;
 /// The band's width is taken between these quantiles of its points along the line, so that a
 /// stray point or two do not widen it.
 constexpr double kLowQuantile = 0.02, kHighQuantile = 0.98;
+/// Points this many median spacings apart (or merge.adjacency_m, if more) are linked.
+constexpr double kLinkSpacings = 1.5;
 
 double quantile(std::vector<double> v, double q) {
   const std::size_t k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
@@ -69,7 +73,13 @@ class PointHash {
 std::vector<int> joinedToFloor(const AnalysedCloud& cloud, const PlaneCandidate& floor, const std::vector<int>& moved,
                                double cell_m) {
   PointHash floor_points(cloud, cell_m), pending(cloud, cell_m);
-  for (int i : floor.indices) floor_points.add(i);
+  Eigen::AlignedBox3d near_moved;  // only the floor's points near the strip are hashed
+  for (int i : moved) near_moved.extend(pending.point(i));
+  near_moved.min().array() -= cell_m;
+  near_moved.max().array() += cell_m;
+  for (int i : floor.indices) {
+    if (near_moved.contains(floor_points.point(i))) floor_points.add(i);
+  }
   std::unordered_map<int, bool> reached;
   for (int i : moved) {
     pending.add(i);
@@ -98,7 +108,11 @@ std::vector<int> joinedToFloor(const AnalysedCloud& cloud, const PlaneCandidate&
 
 int trimRampCreases(const AnalysedCloud& cloud, const CreaseConfig& config, double adjacency_m, ClassifiedPlanes* planes) {
   std::vector<PlaneCandidate>& tp = planes->traversable;
-  int taken = 0;
+  int given = 0;
+  if (std::none_of(tp.begin(), tp.end(), [](const PlaneCandidate& p) { return p.kind == PlaneKind::kRamp; })) return 0;
+  // Points within this of each other are linked (as the merge stage links planes; a sparse
+  // scan's spacing can exceed adjacency_m).
+  const double link_m = std::max(adjacency_m, kLinkSpacings * detail::medianSpacing(cloud));
   for (std::size_t r = 0; r < tp.size(); ++r) {
     // Ramp pieces fitted through a voxel map's terraces (terrace_ramps.cpp) have no region
     // growing's strip: their points lie on lattice heights, and a helix's terraces curve.
@@ -130,13 +144,20 @@ int trimRampCreases(const AnalysedCloud& cloud, const CreaseConfig& config, doub
         (height(i) < crease_m && (t < lo || t > hi) ? beyond : keep).push_back(i);
       }
       if (beyond.empty()) continue;
-      for (int i : joinedToFloor(cloud, floor, beyond, adjacency_m)) floor.indices.push_back(i);
-      taken += static_cast<int>(beyond.size());
+      // Only what joins this floor goes to it: a floor elsewhere at the ramp's height (a room
+      // of the same storey) crosses the ramp's plane along the same line but takes nothing,
+      // and what joins no floor stays with the ramp.
+      const std::vector<int> joined = joinedToFloor(cloud, floor, beyond, link_m);
+      if (joined.empty()) continue;
+      const std::unordered_set<int> to_floor(joined.begin(), joined.end());
+      for (int i : beyond) (to_floor.count(i) ? floor.indices : keep).push_back(i);
+      std::sort(keep.begin(), keep.end());
+      given += static_cast<int>(joined.size());
       ramp.indices.swap(keep);
       detail::fitPlane(cloud, &ramp);
     }
   }
-  return taken;
+  return given;
 }
 
 }  // namespace planemap::compiler

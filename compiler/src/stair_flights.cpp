@@ -449,6 +449,7 @@ namespace detail {
 /// points fit a staircase clearly (ratio at most kMaxExtendRatio).
 int extendFlightsAlongTheirStaircases(const AnalysedCloud& cloud, const StairConfig& config, std::size_t first,
                                       ClassifiedPlanes* planes) {
+  if (first >= planes->traversable.size()) return 0;
   const double band = flightBand(config);
   std::vector<bool> taken(cloud.points.size(), false);
   // Clutter at the height of a level plane beside it (a landing's or a floor's edge, whose
@@ -458,29 +459,35 @@ int extendFlightsAlongTheirStaircases(const AnalysedCloud& cloud, const StairCon
   std::vector<bool> skip(cloud.points.size(), false);
   {
     std::unordered_map<std::int64_t, std::vector<int>> level_cells;
-    auto cellOf = [&](const Vec3& q, int dx, int dy) {
-      return cellKey(cellIndex(q.x(), kLevelReachM) + dx, cellIndex(q.y(), kLevelReachM) + dy, 0);
+    // Cells kLevelReachM wide and tall: a storey's floor points do not share a column's cells
+    // with the floors above and below it.
+    auto cellOf = [&](const Vec3& q, int dx, int dy, int dz) {
+      return cellKey(cellIndex(q.x(), kLevelReachM) + dx, cellIndex(q.y(), kLevelReachM) + dy, cellIndex(q.z(), kLevelReachM) + dz);
     };
     for (std::size_t k = 0; k < first; ++k) {
       const PlaneCandidate& p = planes->traversable[k];
       if (p.kind != PlaneKind::kFloor) continue;
-      for (int i : p.indices) level_cells[cellOf(cloud.points[static_cast<std::size_t>(i)].cast<double>(), 0, 0)].push_back(i);
+      for (int i : p.indices) level_cells[cellOf(cloud.points[static_cast<std::size_t>(i)].cast<double>(), 0, 0, 0)].push_back(i);
     }
     for (int i : planes->clutter) {
       const Vec3 q = cloud.points[static_cast<std::size_t>(i)].cast<double>();
-      for (int dx = -1; dx <= 1 && !skip[static_cast<std::size_t>(i)]; ++dx) {
-        for (int dy = -1; dy <= 1 && !skip[static_cast<std::size_t>(i)]; ++dy) {
-          const auto it = level_cells.find(cellOf(q, dx, dy));
-          if (it == level_cells.end()) continue;
-          for (int j : it->second) {
-            const Vec3 d = cloud.points[static_cast<std::size_t>(j)].cast<double>() - q;
-            if (std::abs(d.z()) <= config.tread_height_tol_m && d.head<2>().norm() <= kLevelReachM) {
-              skip[static_cast<std::size_t>(i)] = true;
-              break;
+      bool on_level = false;
+      for (int dx = -1; dx <= 1 && !on_level; ++dx) {
+        for (int dy = -1; dy <= 1 && !on_level; ++dy) {
+          for (int dz = -1; dz <= 1 && !on_level; ++dz) {
+            const auto it = level_cells.find(cellOf(q, dx, dy, dz));
+            if (it == level_cells.end()) continue;
+            for (int j : it->second) {
+              const Vec3 d = cloud.points[static_cast<std::size_t>(j)].cast<double>() - q;
+              if (std::abs(d.z()) <= config.tread_height_tol_m && d.head<2>().norm() <= kLevelReachM) {
+                on_level = true;
+                break;
+              }
             }
           }
         }
       }
+      skip[static_cast<std::size_t>(i)] = on_level;
     }
   }
   int extended = 0;
