@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
 #include "planemap/compiler/stages.hpp"
@@ -144,14 +143,14 @@ int trimRampCreases(const AnalysedCloud& cloud, const CreaseConfig& config, doub
         (height(i) < crease_m && (t < lo || t > hi) ? beyond : keep).push_back(i);
       }
       if (beyond.empty()) continue;
-      // Only what joins this floor goes to it: a floor elsewhere at the ramp's height (a room
-      // of the same storey) crosses the ramp's plane along the same line but takes nothing,
-      // and what joins no floor stays with the ramp.
+      // Only the floor the strip joins trims it: a floor elsewhere at the ramp's height (a
+      // room of the same storey) crosses the ramp's plane along the same line and joins none
+      // of it. That floor takes what joins it; the rest of the strip, past the ramp's sides
+      // either way, is dropped (kept, it widened the ramp by the yard of random building 10
+      // and its narrow route failed to plan).
       const std::vector<int> joined = joinedToFloor(cloud, floor, beyond, link_m);
       if (joined.empty()) continue;
-      const std::unordered_set<int> to_floor(joined.begin(), joined.end());
-      for (int i : beyond) (to_floor.count(i) ? floor.indices : keep).push_back(i);
-      std::sort(keep.begin(), keep.end());
+      floor.indices.insert(floor.indices.end(), joined.begin(), joined.end());
       given += static_cast<int>(joined.size());
       ramp.indices.swap(keep);
       detail::fitPlane(cloud, &ramp);

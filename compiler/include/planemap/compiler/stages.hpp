@@ -71,9 +71,9 @@ int recoverSparseFlights(const AnalysedCloud& cloud, const StairConfig& config, 
 
 /// Ramp creases: for each ramp and floor whose planes cross, the ramp's points within the
 /// crease height of the floor's plane that lie along the crease line beyond the width of the
-/// ramp's points just above it go to the floor, those joined to the floor's points by chains
-/// of points within `adjacency_m` (or 1.5 median spacings); the rest stay with the ramp.
-/// Returns the points given to floors.
+/// ramp's points just above it leave the ramp, if some of them join the floor's points by
+/// chains of points within `adjacency_m` (or 1.5 median spacings): those go to the floor, the
+/// rest are dropped. Returns the points given to floors.
 int trimRampCreases(const AnalysedCloud& cloud, const CreaseConfig& config, double adjacency_m, ClassifiedPlanes* planes);
 
 /// Merges coplanar adjacent traversable planes; then drops slab undersides (of two close
