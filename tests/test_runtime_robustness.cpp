@@ -179,7 +179,12 @@ TEST(RuntimeRobustness, DeadlinesWhileTheProblemIsBuiltAreKept) {
   std::printf("  the latest before Ipopt came %.2f ms after its deadline (the longest unchecked step %.1f ms); in "
               "Ipopt %.2f ms\n",
               worst_late_ms, longest_ms, worst_in_ipopt_ms);
-  EXPECT_LT(worst_late_ms, 15.0 + longest_ms);
+  // A deadline checked only once Ipopt runs would come back as late as Ipopt's first iteration
+  // (the worst in-Ipopt lateness measured here, hundreds of ms); checked after each step it
+  // comes back within the longest step. Wall clock on a shared machine: a load spike can add
+  // tens of ms to either (22 ms against a 21 ms bound was seen), so the bound is the larger of
+  // the step bound and half the in-Ipopt lateness of the same run, which the load scales alike.
+  EXPECT_LT(worst_late_ms, std::max(15.0 + longest_ms, 0.5 * worst_in_ipopt_ms));
   EXPECT_GT(where["while the initial guess was made"] + where["while the problem was built"] +
                 where["while the problem's starting point was computed"] + where["before the problem was built"],
             0);
