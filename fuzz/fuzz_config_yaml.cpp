@@ -24,39 +24,41 @@ void checkRefusal(const planemap::Status& s) {
   if (s.message().find('\n') != std::string::npos) fail("a refusal of more than one line", s.message());
 }
 
+/// One adapter on the text: refused with one line, or accepted, valid (`validate`) and read
+/// back from its own YAML to the same YAML.
+template <class Config, class Apply, class ToYaml, class Validate>
+void checkAdapter(const std::string& text, const char* name, Apply apply, ToYaml to_yaml, Validate validate) {
+  Config config;
+  const planemap::Status s = apply(text, "fuzz.yaml", &config);
+  if (!s.ok()) return checkRefusal(s);
+  const planemap::Status v = validate(config);
+  if (!v.ok()) fail((std::string("an accepted ") + name + " config does not validate").c_str(), v.message());
+  const std::string yaml = to_yaml(config);
+  Config again;
+  const planemap::Status r = apply(yaml, "round trip", &again);
+  if (!r.ok()) fail((std::string("the ") + name + " config's own YAML is refused").c_str(), r.message() + "\n" + yaml);
+  if (to_yaml(again) != yaml) fail((std::string("the ") + name + " config's YAML does not read back the same").c_str(), yaml);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
   if (data[0] % 2 == 0) {
-    using namespace planemap::compiler;
-    CompilerConfig config;
-    const planemap::Status s = applyConfigYaml(text, "fuzz.yaml", &config);
-    if (!s.ok()) {
-      checkRefusal(s);
-      return 0;
-    }
-    const planemap::Status v = validateConfig(config);
-    if (!v.ok()) fail("an accepted compiler config does not validate", v.message());
-    const std::string yaml = configToYaml(config);
-    CompilerConfig again;
-    const planemap::Status r = applyConfigYaml(yaml, "round trip", &again);
-    if (!r.ok()) fail("the compiler config's own YAML is refused", r.message() + "\n" + yaml);
-    if (configToYaml(again) != yaml) fail("the compiler config's YAML does not read back the same", yaml);
+    using planemap::compiler::CompilerConfig;
+    checkAdapter<CompilerConfig>(
+        text, "compiler",
+        [](const std::string& t, const std::string& where, CompilerConfig* c) { return planemap::compiler::applyConfigYaml(t, where, c); },
+        [](const CompilerConfig& c) { return planemap::compiler::configToYaml(c); },
+        [](const CompilerConfig& c) { return planemap::compiler::validateConfig(c); });
   } else {
-    using namespace planemap::runtime;
-    PlannerConfig config;
-    const planemap::Status s = applyPlannerYaml(text, "fuzz.yaml", &config);
-    if (!s.ok()) {
-      checkRefusal(s);
-      return 0;
-    }
-    const std::string yaml = plannerConfigToYaml(config);
-    PlannerConfig again;
-    const planemap::Status r = applyPlannerYaml(yaml, "round trip", &again);
-    if (!r.ok()) fail("the planner config's own YAML is refused", r.message() + "\n" + yaml);
-    if (plannerConfigToYaml(again) != yaml) fail("the planner config's YAML does not read back the same", yaml);
+    using planemap::runtime::PlannerConfig;
+    checkAdapter<PlannerConfig>(
+        text, "planner",
+        [](const std::string& t, const std::string& where, PlannerConfig* c) { return planemap::runtime::applyPlannerYaml(t, where, c); },
+        [](const PlannerConfig& c) { return planemap::runtime::plannerConfigToYaml(c); },
+        [](const PlannerConfig&) { return planemap::Status::Ok(); });  // the adapter validates as it reads
   }
   return 0;
 }

@@ -83,15 +83,15 @@ std::vector<int> matchPlanes(const Map& a, const Map& b, const std::vector<doubl
   return match;
 }
 
-PlaneChange planeChange(const Map& a, int i, const Map& b, int j) {
+PlaneChange planeChange(const Map& a, const std::vector<double>& area_a, int i, const Map& b, const std::vector<double>& area_b, int j) {
   PlaneChange c;
   c.old_plane = i;
   c.new_plane = j;
   const Plane& ref = i >= 0 ? a.planes[static_cast<std::size_t>(i)] : b.planes[static_cast<std::size_t>(j)];
   c.kind = ref.kind;
   c.height_m = heightAlongUp(i >= 0 ? a : b, ref);
-  if (i >= 0) c.old_area_m2 = safeArea(a.planes[static_cast<std::size_t>(i)]);
-  if (j >= 0) c.new_area_m2 = safeArea(b.planes[static_cast<std::size_t>(j)]);
+  if (i >= 0) c.old_area_m2 = area_a[static_cast<std::size_t>(i)];
+  if (j >= 0) c.new_area_m2 = area_b[static_cast<std::size_t>(j)];
   if (i >= 0 && j >= 0) c.normal_change_deg = angleDeg(a.planes[static_cast<std::size_t>(i)].normal(), b.planes[static_cast<std::size_t>(j)].normal());
   return c;
 }
@@ -126,11 +126,11 @@ MapDiff diffMaps(const Map& old_map, const Map& new_map, const DiffConfig& confi
   for (std::size_t i = 0; i < old_map.planes.size(); ++i) {
     const int j = match[i];
     if (j < 0) {
-      d.planes_removed.push_back(planeChange(old_map, static_cast<int>(i), new_map, -1));
+      d.planes_removed.push_back(planeChange(old_map, old_area, static_cast<int>(i), new_map, new_area, -1));
       continue;
     }
     matched_new[static_cast<std::size_t>(j)] = true;
-    const PlaneChange c = planeChange(old_map, static_cast<int>(i), new_map, j);
+    const PlaneChange c = planeChange(old_map, old_area, static_cast<int>(i), new_map, new_area, j);
     const double area_change = std::abs(c.new_area_m2 - c.old_area_m2) / std::max(1e-9, c.old_area_m2);
     if (area_change > config.changed_area || c.normal_change_deg > config.changed_normal_deg) {
       d.planes_changed.push_back(c);
@@ -139,7 +139,7 @@ MapDiff diffMaps(const Map& old_map, const Map& new_map, const DiffConfig& confi
     }
   }
   for (std::size_t j = 0; j < new_map.planes.size(); ++j) {
-    if (!matched_new[j]) d.planes_added.push_back(planeChange(old_map, -1, new_map, static_cast<int>(j)));
+    if (!matched_new[j]) d.planes_added.push_back(planeChange(old_map, old_area, -1, new_map, new_area, static_cast<int>(j)));
   }
 
   // Connections: the same pair of planes (matched), the nearest line of that pair.

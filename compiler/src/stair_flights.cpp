@@ -31,6 +31,26 @@ using detail::Tread;
 /// A flight's band about its plane: the sawtooth's height and some noise [m].
 double flightBand(const StairConfig& config) { return 0.6 * config.max_riser_m; }
 
+/// The points' offsets in the plane's frame: along its ascent and along its normal, from its
+/// centroid.
+std::vector<detail::PlaneOffset> planeOffsets(const AnalysedCloud& cloud, const PlaneCandidate& p, const Vec3& ascent) {
+  std::vector<detail::PlaneOffset> offsets;
+  offsets.reserve(p.indices.size());
+  for (int i : p.indices) {
+    const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - p.centroid;
+    offsets.push_back({ascent.dot(d), p.normal.dot(d)});
+  }
+  return offsets;
+}
+
+/// The staircase of the config's risers and treads (0.15 m deep or more) that fits a flight's
+/// offsets best, the plane turned up to 3 deg and moved up to 2 cm.
+detail::SawtoothFit flightSawtooth(const StairConfig& config, const PlaneCandidate& p,
+                                   const std::vector<detail::PlaneOffset>& offsets, std::size_t max_points) {
+  return detail::fitSawtoothTilted(offsets, p.inclination_rad, config.min_riser_m, config.max_riser_m, 0.15, config.max_tread_depth_m,
+                                   0.5 * flightBand(config), 3.0 * kDeg, 1.0 * kDeg, 0.02, 0.02, max_points);
+}
+
 /// True if some point of b lies within about 0.1 m of a point of a.
 bool touches(const AnalysedCloud& cloud, const std::vector<int>& a, const std::vector<int>& b) {
   const double rc = 0.1;
@@ -267,15 +287,8 @@ std::vector<PlaneCandidate> stairsFromClutter(const AnalysedCloud& cloud, const 
     if (fillRatio(cloud, p, scale.area_cell_m) < config.min_fill_ratio * scale.full_fill) return false;
     if (scale.max_sawtooth_ratio > 0.0) {
       const Vec3 ascent = ascentDirection(p.normal);
-      std::vector<detail::PlaneOffset> offsets;
-      offsets.reserve(p.indices.size());
-      for (int i : p.indices) {
-        const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - p.centroid;
-        offsets.push_back({ascent.dot(d), p.normal.dot(d)});
-      }
-      const detail::SawtoothFit fit = detail::fitSawtoothTilted(offsets, p.inclination_rad, config.min_riser_m, config.max_riser_m,
-                                                                0.15, config.max_tread_depth_m, 0.5 * band, 3.0 * kDeg, 1.0 * kDeg,
-                                                                0.02, 0.02, 200);
+      const std::vector<detail::PlaneOffset> offsets = planeOffsets(cloud, p, ascent);
+      const detail::SawtoothFit fit = flightSawtooth(config, p, offsets, 200);
       // Points scattered evenly over the band fit some staircase too, the better the fewer they
       // are: of 25, 40, 60 and 100 such points the best fit's ratio fell to 0.51, 0.63, 0.67 and
       // 0.74 (100 draws each); a flight's is about 0.45 at 1.6 cm noise, 0.6 at 2.8 cm.
@@ -495,14 +508,7 @@ int extendFlightsAlongTheirStaircases(const AnalysedCloud& cloud, const StairCon
     PlaneCandidate& p = planes->traversable[k];
     const Vec3 ascent = ascentDirection(p.normal);
     if (ascent.isZero()) continue;
-    std::vector<detail::PlaneOffset> offsets;
-    offsets.reserve(p.indices.size());
-    for (int i : p.indices) {
-      const Vec3 d = cloud.points[static_cast<std::size_t>(i)].cast<double>() - p.centroid;
-      offsets.push_back({ascent.dot(d), p.normal.dot(d)});
-    }
-    const detail::SawtoothFit fit = detail::fitSawtoothTilted(offsets, p.inclination_rad, config.min_riser_m, config.max_riser_m, 0.15,
-                                                              config.max_tread_depth_m, 0.5 * band, 3.0 * kDeg, 1.0 * kDeg, 0.02, 0.02);
+    const detail::SawtoothFit fit = flightSawtooth(config, p, planeOffsets(cloud, p, ascent), 250);
     if (fit.run_m <= 0.0 || fit.ratio() > kMaxExtendRatio) continue;
     std::vector<int> flight = p.indices;
     const std::size_t before = flight.size();
