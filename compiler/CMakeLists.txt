@@ -22,6 +22,7 @@ planemap_add_library(compiler SHARED SOURCES
   src/ramp_creases.cpp
   src/classify_planes.cpp
   src/stair_flights.cpp
+  src/stair_shapes.cpp
   src/stair_chains.cpp
   src/stair_sawtooth.cpp
   src/terrace_ramps.cpp

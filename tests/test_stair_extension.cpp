@@ -8,7 +8,7 @@
 
 #include "plane_fit.hpp"
 #include "planemap/compiler/config.hpp"
-#include "stair_chains.hpp"
+#include "stair_shapes.hpp"
 
 namespace planemap::compiler {
 namespace {

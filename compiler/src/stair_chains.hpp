@@ -34,10 +34,4 @@ std::vector<Tread> levelPatches(const AnalysedCloud& cloud, const std::vector<in
 std::vector<PlaneCandidate> flightsFromTreads(const AnalysedCloud& cloud, const StairConfig& config, double spacing_m,
                                               const std::vector<Tread>& treads, std::vector<bool>* used_segment);
 
-/// Flights found so far (planes->traversable from `first` on) that fit a staircase clearly take
-/// the clutter on their staircase that continues them past their ends without a gap longer
-/// than one and a half steps (stair_flights.cpp). Returns the flights extended.
-int extendFlightsAlongTheirStaircases(const AnalysedCloud& cloud, const StairConfig& config, std::size_t first,
-                                      ClassifiedPlanes* planes);
-
 }  // namespace planemap::compiler::detail
