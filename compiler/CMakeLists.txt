@@ -57,8 +57,15 @@ if(PLANEMAP_THREEJS_DIR)
           DESTINATION "${CMAKE_INSTALL_DATADIR}/planemap/threejs")
 endif()
 
-add_executable(planemapc src/planemapc_main.cpp src/planemapc_explain.cpp src/planemapc_diff.cpp)
-target_link_libraries(planemapc PRIVATE planemap_compiler nlohmann_json::nlohmann_json)
+# planemapc batch's logic (manifests, shards, the cache rule, summaries), apart from its CLI
+# glue so that tests/test_batch.cpp links it.
+add_library(planemap_batch STATIC src/batch_manifest.cpp src/batch_checks.cpp src/batch_run.cpp src/batch_summary.cpp)
+target_include_directories(planemap_batch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(planemap_batch PUBLIC planemap_compiler PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+planemap_set_warnings(planemap_batch)
+
+add_executable(planemapc src/planemapc_main.cpp src/planemapc_explain.cpp src/planemapc_diff.cpp src/planemapc_batch.cpp)
+target_link_libraries(planemapc PRIVATE planemap_compiler planemap_batch nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)
   target_link_libraries(planemapc PRIVATE CLI11::CLI11)
 endif()

@@ -62,6 +62,10 @@ if(TARGET planemap_compiler)
   add_test(NAME cli_planemapc COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_planemapc_cli.sh"
            $<TARGET_FILE:planemapc> $<TARGET_FILE:planemap-scenes>)
   set_tests_properties(cli_planemapc PROPERTIES TIMEOUT 600)
+  planemap_add_test(test_batch SOURCES test_batch.cpp LIBS planemap_batch)
+  add_test(NAME cli_planemapc_batch COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_batch_cli.sh"
+           $<TARGET_FILE:planemapc> $<TARGET_FILE:planemap-scenes>)
+  set_tests_properties(cli_planemapc_batch PROPERTIES TIMEOUT 300)
 endif()
 
 if(TARGET planemap_compiler)

@@ -183,30 +183,38 @@ MapDiff diffMaps(const Map& old_map, const Map& new_map, const DiffConfig& confi
   }
 
   // Storeys: the old map's large floors, lowest first, and which reach which in each map.
-  std::vector<int> storeys;
-  for (std::size_t i = 0; i < old_map.planes.size(); ++i) {
-    const Plane& p = old_map.planes[i];
-    if (p.kind == PlaneKind::kFloor && old_area[i] >= config.storey_min_area_m2) storeys.push_back(static_cast<int>(i));
-  }
-  auto heightOf = [&](int i) { return heightAlongUp(old_map, old_map.planes[static_cast<std::size_t>(i)]); };
-  std::sort(storeys.begin(), storeys.end(), [&](int x, int y) { return heightOf(x) < heightOf(y); });
+  const std::vector<Storey> storeys = mapStoreys(old_map, config.storey_min_area_m2);
   for (std::size_t s = 0; s < storeys.size(); ++s) {
-    const int a = storeys[s];
+    const int a = storeys[s].plane;
     const std::set<int> old_reach = reachablePlanes(old_map, a);
     const int na = match[static_cast<std::size_t>(a)];
     const std::set<int> new_reach = na >= 0 ? reachablePlanes(new_map, na) : std::set<int>{};
     for (std::size_t t = s + 1; t < storeys.size(); ++t) {
       StoreyReach r;
-      r.old_a = a, r.old_b = storeys[t];
-      r.new_a = na, r.new_b = match[static_cast<std::size_t>(storeys[t])];
-      r.height_a_m = heightOf(a);
-      r.height_b_m = heightOf(storeys[t]);
+      r.old_a = a, r.old_b = storeys[t].plane;
+      r.new_a = na, r.new_b = match[static_cast<std::size_t>(r.old_b)];
+      r.height_a_m = storeys[s].height_m;
+      r.height_b_m = storeys[t].height_m;
       r.old_joined = old_reach.count(r.old_b) > 0;
       r.new_joined = r.new_a >= 0 && r.new_b >= 0 && new_reach.count(r.new_b) > 0;
       d.storeys.push_back(r);
     }
   }
   return d;
+}
+
+std::vector<Storey> mapStoreys(const Map& map, double min_area_m2) {
+  std::vector<Storey> storeys;
+  for (std::size_t i = 0; i < map.planes.size(); ++i) {
+    const Plane& p = map.planes[i];
+    if (p.kind != PlaneKind::kFloor) continue;
+    const double area = safeArea(p);
+    if (area >= min_area_m2) storeys.push_back({static_cast<int>(i), heightAlongUp(map, p), area});
+  }
+  std::sort(storeys.begin(), storeys.end(), [](const Storey& x, const Storey& y) {
+    return x.height_m < y.height_m || (x.height_m == y.height_m && x.plane < y.plane);
+  });
+  return storeys;
 }
 
 std::string diffText(const MapDiff& d) {

@@ -21,6 +21,7 @@
 #include "planemap/compiler/cloud_io.hpp"
 #include "file_output.hpp"
 #include "planemap/common/version_text.hpp"
+#include "planemapc_batch.hpp"
 #include "planemapc_diff.hpp"
 #include "planemapc_explain.hpp"
 #include "planemap/common/guarded_main.hpp"
@@ -285,6 +286,9 @@ static int run(int argc, char** argv) {
   diff->add_flag("--json", json, "print JSON");
   diff->set_version_flag("--version", version);
 
+  pc::BatchCommand batch_command;
+  pc::addBatchCommand(app, version, &batch_command);
+
   std::string trusted_key;
   CLI::App* validate = app.add_subcommand("validate", "check a map file; exit 0 if it is good");
   validate->add_option("map", map_path, "map file")->required();
@@ -426,6 +430,7 @@ static int run(int argc, char** argv) {
     std::printf("%s", text.c_str());
     return lost > 0 ? 2 : 0;
   }
+  if (batch_command.batch->parsed()) return pc::runBatchCommand(batch_command);
   if (keygen->parsed()) return runKeygen(key_path, force);
   if (sign->parsed()) return runSign(map_path, key_path);
   if (validate->parsed()) {

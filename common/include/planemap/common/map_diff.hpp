@@ -56,6 +56,17 @@ struct MapDiff {
 
 MapDiff diffMaps(const Map& old_map, const Map& new_map, const DiffConfig& config = {});
 
+/// A storey: a floor of at least DiffConfig::storey_min_area_m2 Safe.
+struct Storey {
+  int plane = -1;             ///< index in map.planes
+  double height_m = 0.0;      ///< its centre along the map's up [m]
+  double safe_area_m2 = 0.0;  ///< its Safe area [m^2]
+};
+
+/// The map's storeys, lowest first along the map's up (ties by plane index): storey k of
+/// `planemapc batch`'s checks is the k-th, and diffMaps pairs the old map's.
+std::vector<Storey> mapStoreys(const Map& map, double min_area_m2 = DiffConfig{}.storey_min_area_m2);
+
 /// The diff as text, one line per change, most important first (reachability lost), then a
 /// summary line.
 std::string diffText(const MapDiff& diff);

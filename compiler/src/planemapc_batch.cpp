@@ -1,0 +1,221 @@
+// planemapc batch: flags in, entries loaded, run, one line per entry, the summary written.
+#include "planemapc_batch.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "batch_checks.hpp"
+#include "batch_manifest.hpp"
+#include "batch_run.hpp"
+#include "batch_summary.hpp"
+#include "file_output.hpp"
+#include "planemap/compiler/cloud_io.hpp"
+#include "planemap/compiler/config_yaml.hpp"
+
+namespace fs = std::filesystem;
+
+namespace planemap::compiler {
+namespace {
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "planemapc: error: %s\n", message.c_str());
+  return kBatchExitError;
+}
+
+/// One line for a finished entry, e.g. "[ 3/10] compiled    hq  12.3 s  14 planes, 3 storeys (the inputs changed)".
+std::string entryLine(const BatchEntryResult& r, int finished, int total) {
+  const int width = static_cast<int>(std::to_string(total).size());
+  char head[64];
+  std::snprintf(head, sizeof head, "[%*d/%d] ", width, finished, total);
+  std::string what;
+  if (r.map == BatchMapOutcome::kFailed) {
+    what = "FAILED       " + r.name + ": " + r.error;
+  } else {
+    what = std::string(r.passed() ? (r.map == BatchMapOutcome::kCompiled ? "compiled     " : "up to date   ") : "CHECK FAILED ") +
+           r.name + ": " + std::to_string(r.planes) + " planes, " + std::to_string(r.storeys.size()) + " storeys";
+    if (r.map == BatchMapOutcome::kCompiled) what += " (" + r.reason + ")";
+    for (const BatchCheckResult& c : r.checks) {
+      if (!c.passed) what += "; check '" + c.check + "' failed: " + c.message;
+    }
+  }
+  char time[32];
+  std::snprintf(time, sizeof time, " [%.2f s]", r.time_s);
+  return head + what + time;
+}
+
+Status writeOutput(const std::string& path, const std::string& bytes) {
+  const fs::path dir = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!dir.empty() && !fs::is_directory(dir, ec)) {
+    fs::create_directories(dir, ec);
+    if (ec) return Status(StatusCode::kIoError, "cannot create the folder '" + dir.string() + "': " + ec.message());
+  }
+  return writeFileAtomically(path, bytes);
+}
+
+/// Writes the JSON and the JUnit file, prints the closing line; the exit code.
+int finish(const BatchSummary& summary, const BatchCommand& c, const char* what) {
+  Status s = writeOutput(c.json_path, batchSummaryJson(summary));
+  if (!s.ok()) return fail(s.message());
+  s = writeOutput(c.junit_path, batchJunitXml(summary));
+  if (!s.ok()) return fail(s.message());
+  int compiled = 0, up_to_date = 0, failed = 0, checks_failed = 0;
+  for (const BatchEntryResult& e : summary.entries) {
+    compiled += e.map == BatchMapOutcome::kCompiled;
+    up_to_date += e.map == BatchMapOutcome::kUpToDate;
+    failed += e.map == BatchMapOutcome::kFailed;
+    checks_failed += e.map != BatchMapOutcome::kFailed && !e.passed();
+  }
+  if (!c.quiet) {
+    std::printf("%s: %zu entries: %d compiled, %d up to date, %d failed, %d with a failed check, in %.2f s; wrote %s and %s\n", what,
+                summary.entries.size(), compiled, up_to_date, failed, checks_failed, summary.wall_s, c.json_path.c_str(),
+                c.junit_path.c_str());
+  }
+  return batchExitCode(summary);
+}
+
+Status readText(const std::string& path, std::string* text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status(StatusCode::kNotFound, "cannot read '" + path + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  *text = ss.str();
+  return Status::Ok();
+}
+
+int runMerge(const BatchCommand& c) {
+  if (c.summaries.empty()) return fail("batch merge: no summaries given (planemapc batch merge A.json B.json ...)");
+  Status s = checkOutputNotInput(c.summaries, c.json_path);
+  if (s.ok()) s = checkOutputNotInput(c.summaries, c.junit_path);
+  if (!s.ok()) return fail("batch merge: " + s.message());
+  std::vector<BatchSummary> shards;
+  for (const std::string& path : c.summaries) {
+    std::string text;
+    s = readText(path, &text);
+    BatchSummary one;
+    if (s.ok()) s = parseBatchSummaryJson(text, path, &one);
+    if (!s.ok()) return fail(s.message());
+    shards.push_back(std::move(one));
+  }
+  BatchSummary merged;
+  s = mergeBatchSummaries(shards, c.summaries, &merged);
+  if (!s.ok()) return fail(s.message());
+  return finish(merged, c, "batch merge");
+}
+
+int runBatch(const BatchCommand& c) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (c.sources.empty()) return fail("batch: give a manifest or a folder of scans (see --help)");
+  if (c.json_path == c.junit_path) return fail("batch: --json and --junit name the same file '" + c.json_path + "'");
+  BatchShard shard;
+  if (!c.shard.empty()) {
+    const Status s = parseBatchShard(c.shard, &shard);
+    if (!s.ok()) return fail(s.message());
+  }
+  if (c.jobs < 0) return fail("-j " + std::to_string(c.jobs) + " is negative; try -j 1, or -j 0 for one per core");
+  // A bad --set would fail every entry: refused before anything is read.
+  for (const std::string& a : c.sets) {
+    CompilerConfig config;
+    const Status s = applyConfigOverride(a, &config);
+    if (!s.ok()) return fail(s.message());
+  }
+  BatchSourceOptions options{c.output_dir, c.config_file, c.sets, c.checks};
+  std::vector<BatchEntry> all;
+  for (const std::string& source : c.sources) {
+    const Status s = loadBatchSource(source, options, &all);
+    if (!s.ok()) return fail(s.message());
+  }
+  Status s = finishBatchEntries(&all);
+  if (!s.ok()) return fail(s.message());
+  // A misspelt check fails the batch before anything is compiled.
+  std::set<std::string> seen_checks;
+  for (const BatchEntry& e : all) {
+    for (const std::string& text : e.checks) {
+      StoreyCheck check;
+      if (!seen_checks.insert(text).second) continue;
+      s = parseStoreyCheck(text, &check);
+      if (!s.ok()) return fail("entry '" + e.name + "': " + s.message());
+    }
+  }
+  const std::vector<BatchEntry> entries = selectBatchShard(all, shard);
+
+  BatchRunOptions run;
+  run.jobs = c.jobs == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : c.jobs;
+  run.force = c.force;
+  const bool tty = !c.quiet && ::isatty(STDOUT_FILENO);
+  std::set<std::string> running;
+  auto status_line = [&](int finished) {
+    if (!tty || running.empty()) return;
+    std::string names;
+    for (const std::string& n : running) names += (names.empty() ? "" : ", ") + n;
+    std::printf("[%d/%zu done] running: %s", finished, entries.size(), names.c_str());
+    std::fflush(stdout);
+  };
+  int finished_so_far = 0;
+  run.on_started = [&](const std::string& name) {
+    running.insert(name);
+    if (tty) std::printf("\r\033[K");
+    status_line(finished_so_far);
+  };
+  run.on_finished = [&](const BatchEntryResult& r, int finished, int total) {
+    running.erase(r.name);
+    finished_so_far = finished;
+    if (tty) std::printf("\r\033[K");
+    if (!c.quiet) {
+      std::printf("%s\n", entryLine(r, finished, total).c_str());
+    } else if (!r.passed()) {
+      std::fprintf(stderr, "%s\n", entryLine(r, finished, total).c_str());
+    }
+    status_line(finished);
+    std::fflush(stdout);
+  };
+  BatchSummary summary;
+  summary.shard = shard;
+  summary.entries_total = static_cast<int>(all.size());
+  summary.entries = runBatch(entries, run);
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return finish(summary, c, "batch");
+}
+
+}  // namespace
+
+void addBatchCommand(CLI::App& app, const std::string& version, BatchCommand* c) {
+  c->batch = app.add_subcommand(
+      "batch",
+      "compile many buildings for CI: each entry of a manifest (YAML) or each scan of a folder (.pcd .ply .xyz) into its map, "
+      "skipping maps whose inputs, config and compiler are unchanged; one JSON and one JUnit summary; exit 0 if every map "
+      "is there and every check passed, 2 if a check failed, 3 if an entry got no map, 1 on an error (docs/batch.md)");
+  CLI::App* b = c->batch;
+  b->add_option("sources", c->sources, "manifests (.yaml) and folders of scans");
+  b->add_option("-o,--output-dir", c->output_dir,
+                "folder for the maps of scans and of entries that name no output (NAME.pmap; created if missing)");
+  b->add_option("--config", c->config_file, "YAML config for entries (and manifests) that name none");
+  b->add_option("--set", c->sets, "override one parameter for every entry: key=value (repeatable; wins over the manifest)");
+  b->add_option("--check", c->checks, "a check for every entry, e.g. \"storey 0 reaches storey 1\" (repeatable)");
+  b->add_option("-j,--jobs", c->jobs, "entries compiled at the same time (0: one per core)")->capture_default_str();
+  b->add_option("--shard", c->shard, "I/N: take the I-th of every N entries (sorted by name), for a CI matrix");
+  b->add_option("--json", c->json_path, "the JSON summary to write")->capture_default_str();
+  b->add_option("--junit", c->junit_path, "the JUnit XML summary to write")->capture_default_str();
+  b->add_flag("--force", c->force, "compile every entry, even those whose map is up to date");
+  b->add_flag("-q,--quiet", c->quiet, "print only failed entries (on stderr)");
+  b->set_version_flag("--version", version);
+
+  c->merge = b->add_subcommand("merge", "merge the JSON summaries of every shard of a batch into one JSON and one JUnit "
+                                        "summary; the exit code as for the whole batch");
+  c->merge->add_option("summaries", c->summaries, "the shards' JSON summaries")->required();
+  c->merge->add_option("--json", c->json_path, "the merged JSON summary to write")->capture_default_str();
+  c->merge->add_option("--junit", c->junit_path, "the merged JUnit XML summary to write")->capture_default_str();
+  c->merge->add_flag("-q,--quiet", c->quiet, "print nothing on success");
+  c->merge->set_version_flag("--version", version);
+}
+
+int runBatchCommand(const BatchCommand& c) { return c.merge->parsed() ? runMerge(c) : runBatch(c); }
+
+}  // namespace planemap::compiler
