@@ -65,7 +65,7 @@ void recordMap(const BatchEntry& entry, const Map& map, BatchEntryResult* r) {
 }
 
 /// The entry's map: kept when up to date, else compiled and written.
-Status entryMap(const BatchEntry& entry, bool force, Map* map, BatchEntryResult* r) {
+Status entryMap(const BatchEntry& entry, bool force, const StageCallback& on_stage, Map* map, BatchEntryResult* r) {
   CompilerConfig config;
   Status s = batchEntryConfig(entry, &config);
   if (!s.ok()) return s;
@@ -99,7 +99,7 @@ Status entryMap(const BatchEntry& entry, bool force, Map* map, BatchEntryResult*
   }
   CompileReport report;
   *map = Map{};
-  s = compileFiles(entry.inputs, config, map, &report);
+  s = compileFiles(entry.inputs, config, map, &report, on_stage);
   if (!s.ok()) return s;
   {
     const std::lock_guard<std::mutex> lock(mapFileMutex());
@@ -110,14 +110,14 @@ Status entryMap(const BatchEntry& entry, bool force, Map* map, BatchEntryResult*
   return Status::Ok();
 }
 
-BatchEntryResult runEntry(const BatchEntry& entry, bool force) {
+BatchEntryResult runEntry(const BatchEntry& entry, bool force, const StageCallback& on_stage) {
   const auto t0 = std::chrono::steady_clock::now();
   BatchEntryResult r;
   r.name = entry.name;
   r.inputs = entry.inputs;
   r.output = entry.output;
   Map map;
-  const Status s = entryMap(entry, force, &map, &r);
+  const Status s = entryMap(entry, force, on_stage, &map, &r);
   if (s.ok()) {
     recordMap(entry, map, &r);
   } else {
@@ -169,7 +169,14 @@ std::vector<BatchEntryResult> runBatch(const std::vector<BatchEntry>& entries, c
         const std::lock_guard<std::mutex> lock(report_mutex);
         options.on_started(entries[i].name);
       }
-      results[i] = runEntry(entries[i], options.force);
+      StageCallback on_stage;
+      if (options.on_stage) {
+        on_stage = [&, i](const StageReport& stage) {
+          const std::lock_guard<std::mutex> lock(report_mutex);
+          options.on_stage(entries[i].name, stage);
+        };
+      }
+      results[i] = runEntry(entries[i], options.force, on_stage);
       const std::lock_guard<std::mutex> lock(report_mutex);
       ++finished;
       if (options.on_finished) options.on_finished(results[i], finished, static_cast<int>(entries.size()));

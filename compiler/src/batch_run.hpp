@@ -11,6 +11,7 @@
 #include "planemap/common/map.hpp"
 #include "planemap/common/status.hpp"
 #include "planemap/compiler/config.hpp"
+#include "planemap/compiler/pipeline.hpp"
 
 namespace planemap::compiler {
 
@@ -37,6 +38,8 @@ struct BatchRunOptions {
   /// Called as an entry starts, with its name (one call at a time, under the same lock as
   /// on_finished).
   std::function<void(const std::string&)> on_started;
+  /// Called as a stage of an entry's compile finishes, with the entry's name (under the same lock).
+  std::function<void(const std::string&, const StageReport&)> on_stage;
   /// Called as each entry finishes (one call at a time, in finishing order), with how many
   /// have finished.
   std::function<void(const BatchEntryResult&, int finished, int total)> on_finished;

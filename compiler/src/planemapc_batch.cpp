@@ -1,12 +1,14 @@
 // planemapc batch: flags in, entries loaded, run, one line per entry, the summary written.
 #include "planemapc_batch.hpp"
 
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -150,20 +152,31 @@ int runBatch(const BatchCommand& c) {
   run.jobs = c.jobs == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : c.jobs;
   run.force = c.force;
   const bool tty = !c.quiet && ::isatty(STDOUT_FILENO);
-  std::set<std::string> running;
+  winsize ws{};
+  const std::size_t columns = tty && ::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 20 ? ws.ws_col : 80;
+  std::map<std::string, std::string> running;  // entry -> the stage it finished last
   auto status_line = [&](int finished) {
     if (!tty || running.empty()) return;
     std::string names;
-    for (const std::string& n : running) names += (names.empty() ? "" : ", ") + n;
-    std::printf("[%d/%zu done] running: %s", finished, entries.size(), names.c_str());
+    for (const auto& [name, stage] : running) names += (names.empty() ? "" : ", ") + name + (stage.empty() ? "" : " (" + stage + " done)");
+    std::string line = "[" + std::to_string(finished) + "/" + std::to_string(entries.size()) + " done] running: " + names;
+    if (line.size() >= columns) line = line.substr(0, columns - 4) + "...";  // a wrapped line would not be overwritten
+    std::printf("%s", line.c_str());
     std::fflush(stdout);
   };
   int finished_so_far = 0;
   run.on_started = [&](const std::string& name) {
-    running.insert(name);
+    running[name] = "";
     if (tty) std::printf("\r\033[K");
     status_line(finished_so_far);
   };
+  if (tty) {
+    run.on_stage = [&](const std::string& name, const StageReport& stage) {
+      running[name] = stage.name;
+      std::printf("\r\033[K");
+      status_line(finished_so_far);
+    };
+  }
   run.on_finished = [&](const BatchEntryResult& r, int finished, int total) {
     running.erase(r.name);
     finished_so_far = finished;

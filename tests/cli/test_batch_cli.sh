@@ -52,6 +52,8 @@ check "no map and no temporary file for the failed entry" '[ ! -e maps/broken.pm
 check "checks passed on the compiled maps" '[ "$(js run1.json "d[\"counts\"][\"checks_failed\"]")" = 0 ] && grep -q "plane [0-9]* to plane [0-9]*" run1.json'
 check "a line per entry as it finishes" '[ $(grep -c "^\[[0-9]/3\] " run1.log) -eq 3 ] && grep -q "^\[[0-9]/3\] FAILED  *broken: .*truncated" run1.log'
 check "JUnit: well-formed, 3 test cases, 1 failure" 'junit_ok run1.xml 3 1'
+"$bin" build scans/platform.pcd -o built.pmap -q
+check "a map compiled -j 2 is the bytes planemapc build writes" 'cmp -s built.pmap maps/platform.pmap'
 check "JUnit: the failure carries the cause" 'grep -q "<failure type=\"compile\" message=\"[^\"]*truncated" run1.xml'
 
 sum_before=$(cat maps/*.pmap | sha256sum)

@@ -20,7 +20,7 @@ check "PLY input works too" '[ -s "$dir/q.pmap" ]'
 check "same input, same map bytes" '"$bin" build "$dir/platform.pcd" -o "$dir/p2.pmap" -q && cmp -s "$dir/p.pmap" "$dir/p2.pmap"'
 mkdir "$dir/pics"
 check "render writes a states and an ESDF picture per plane" '"$bin" render "$dir/p.pmap" -o "$dir/pics" >/dev/null && [ -s "$dir/pics/plane_00_states.png" ] && [ -s "$dir/pics/plane_00_esdf.png" ]'
-for sub in build inspect validate render config explain keygen sign; do
+for sub in build inspect validate render config explain keygen sign batch diff; do
   check "$sub --help" '"$bin" $sub --help | grep -qi usage'
   check "$sub --version" '"$bin" $sub --version | grep -q "^planemapc [0-9]"'
 done
