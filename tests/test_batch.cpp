@@ -108,6 +108,11 @@ TEST(BatchManifest, SortsAndRefusesRepeatedNamesAndOutputs) {
   }
   s = finishBatchEntries(&e);
   EXPECT_NE(s.message().find("both write"), std::string::npos) << s.message();
+  for (BatchEntry& x : e) {
+    if (x.name == "c") x.output = "./a.pcd";  // over a's scan
+  }
+  s = finishBatchEntries(&e);
+  EXPECT_NE(s.message().find("the entry 'c' would write its map over './a.pcd', an input of 'a'"), std::string::npos) << s.message();
 }
 
 TEST(BatchManifest, AFolderGivesAnEntryPerScan) {

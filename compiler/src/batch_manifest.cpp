@@ -148,18 +148,16 @@ Status parseBatchManifest(const std::string& yaml_text, const std::string& sourc
         return bad(source, "unknown key '" + oneLine(key) + "' (known: output_dir, config, set, checks, entries)");
       }
     }
+    // The manifest's defaults; --output-dir and the manifest's config win over the other one.
+    std::string output_dir = options.output_dir, manifest_output_dir;
     BatchEntry defaults;
-    std::string output_dir = options.output_dir;
+    defaults.config_file = options.config_file;
     Status s;
-    if (root["output_dir"] && output_dir.empty()) {  // --output-dir wins over the manifest's
-      s = scalar(root["output_dir"], "output_dir", &output_dir);
-      if (s.ok()) output_dir = resolve(manifest_dir, output_dir);
-    }
+    if (root["output_dir"]) s = scalar(root["output_dir"], "output_dir", &manifest_output_dir);
+    if (output_dir.empty() && !manifest_output_dir.empty()) output_dir = resolve(manifest_dir, manifest_output_dir);
     if (s.ok() && root["config"]) {
       s = scalar(root["config"], "config", &defaults.config_file);
       defaults.config_file = resolve(manifest_dir, defaults.config_file);
-    } else {
-      defaults.config_file = options.config_file;
     }
     if (s.ok() && root["set"]) s = stringList(root["set"], "set", &defaults.sets);
     if (s.ok() && root["checks"]) s = stringList(root["checks"], "checks", &defaults.checks);
@@ -217,6 +215,16 @@ Status loadBatchSource(const std::string& path, const BatchSourceOptions& option
 
 Status finishBatchEntries(std::vector<BatchEntry>* entries) {
   std::sort(entries->begin(), entries->end(), [](const BatchEntry& a, const BatchEntry& b) { return a.name < b.name; });
+  // Absolute first: weakly_canonical leaves a relative path none of whose folders exist as it is.
+  auto canonical = [](const std::string& path) {
+    std::error_code ec;
+    const fs::path c = fs::weakly_canonical(fs::absolute(path, ec), ec);
+    return ec ? fs::path(path).lexically_normal().string() : c.lexically_normal().string();
+  };
+  std::map<std::string, std::string> inputs;  // canonical input -> entry name
+  for (const BatchEntry& e : *entries) {
+    for (const std::string& in : e.inputs) inputs.emplace(canonical(in), e.name);
+  }
   std::map<std::string, std::string> outputs;  // canonical output -> entry name
   for (std::size_t i = 0; i < entries->size(); ++i) {
     const BatchEntry& e = (*entries)[i];
@@ -224,9 +232,13 @@ Status finishBatchEntries(std::vector<BatchEntry>* entries) {
       return Status(StatusCode::kInvalidArgument, "two entries are named '" + e.name +
                                                       "' (the names of a batch must differ: rename one in a manifest)");
     }
-    std::error_code ec;
-    const std::string key = fs::weakly_canonical(e.output, ec).string();
-    const auto [it, fresh] = outputs.emplace(ec ? e.output : key, e.name);
+    const std::string key = canonical(e.output);
+    const auto input = inputs.find(key);
+    if (input != inputs.end()) {
+      return Status(StatusCode::kInvalidArgument, "the entry '" + e.name + "' would write its map over '" + e.output +
+                                                      "', an input of '" + input->second + "'");
+    }
+    const auto [it, fresh] = outputs.emplace(key, e.name);
     if (!fresh) {
       return Status(StatusCode::kInvalidArgument, "the entries '" + it->second + "' and '" + e.name + "' both write '" +
                                                       e.output + "'");

@@ -39,8 +39,8 @@ Status parseBatchManifest(const std::string& yaml_text, const std::string& sourc
 /// not recursive) become an entry each, named by the file's stem.
 Status loadBatchSource(const std::string& path, const BatchSourceOptions& options, std::vector<BatchEntry>* entries);
 
-/// Sorts by name and refuses two entries with the same name or the same output map (also by
-/// another spelling of the path).
+/// Sorts by name and refuses two entries with the same name or the same output map, and an
+/// output that is an input of any entry (also by another spelling of the path).
 Status finishBatchEntries(std::vector<BatchEntry>* entries);
 
 /// One shard of a batch: 1-based index of count.

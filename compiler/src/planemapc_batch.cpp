@@ -18,7 +18,6 @@
 #include "batch_run.hpp"
 #include "batch_summary.hpp"
 #include "file_output.hpp"
-#include "planemap/compiler/cloud_io.hpp"
 #include "planemap/compiler/config_yaml.hpp"
 
 namespace fs = std::filesystem;
@@ -50,6 +49,14 @@ std::string entryLine(const BatchEntryResult& r, int finished, int total) {
   char time[32];
   std::snprintf(time, sizeof time, " [%.2f s]", r.time_s);
   return head + what + time;
+}
+
+/// One file under two names (a link, "./x"): equivalent where both exist, else the same
+/// weakly canonical path.
+bool samePath(const std::string& a, const std::string& b) {
+  std::error_code e1, e2, e3;
+  if (fs::exists(a, e1) && fs::exists(b, e2)) return fs::equivalent(a, b, e3);
+  return fs::weakly_canonical(fs::absolute(a, e1), e1) == fs::weakly_canonical(fs::absolute(b, e2), e2);
 }
 
 Status writeOutput(const std::string& path, const std::string& bytes) {
@@ -92,11 +99,15 @@ Status readText(const std::string& path, std::string* text) {
   return Status::Ok();
 }
 
-int runMerge(const BatchCommand& c) {
+int mergeMain(const BatchCommand& c) {
   if (c.summaries.empty()) return fail("batch merge: no summaries given (planemapc batch merge A.json B.json ...)");
-  Status s = checkOutputNotInput(c.summaries, c.json_path);
-  if (s.ok()) s = checkOutputNotInput(c.summaries, c.junit_path);
-  if (!s.ok()) return fail("batch merge: " + s.message());
+  if (samePath(c.json_path, c.junit_path)) return fail("batch merge: --json and --junit name the same file '" + c.json_path + "'");
+  for (const std::string& in : c.summaries) {
+    for (const std::string& out : {c.json_path, c.junit_path}) {
+      if (samePath(in, out)) return fail("batch merge: the output '" + out + "' is the summary '" + in + "' to merge: refusing to overwrite it");
+    }
+  }
+  Status s;
   std::vector<BatchSummary> shards;
   for (const std::string& path : c.summaries) {
     std::string text;
@@ -112,10 +123,10 @@ int runMerge(const BatchCommand& c) {
   return finish(merged, c, "batch merge");
 }
 
-int runBatch(const BatchCommand& c) {
+int batchMain(const BatchCommand& c) {
   const auto t0 = std::chrono::steady_clock::now();
   if (c.sources.empty()) return fail("batch: give a manifest or a folder of scans (see --help)");
-  if (c.json_path == c.junit_path) return fail("batch: --json and --junit name the same file '" + c.json_path + "'");
+  if (samePath(c.json_path, c.junit_path)) return fail("batch: --json and --junit name the same file '" + c.json_path + "'");
   BatchShard shard;
   if (!c.shard.empty()) {
     const Status s = parseBatchShard(c.shard, &shard);
@@ -229,6 +240,6 @@ void addBatchCommand(CLI::App& app, const std::string& version, BatchCommand* c)
   c->merge->set_version_flag("--version", version);
 }
 
-int runBatchCommand(const BatchCommand& c) { return c.merge->parsed() ? runMerge(c) : runBatch(c); }
+int runBatchCommand(const BatchCommand& c) { return c.merge->parsed() ? mergeMain(c) : batchMain(c); }
 
 }  // namespace planemap::compiler

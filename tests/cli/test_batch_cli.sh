@@ -97,7 +97,7 @@ check "merge: the same entries as the whole batch, the whole's exit code" '[ $rc
 err=$("$bin" batch merge s1.json --json m1.json --junit m1.xml 2>&1 >/dev/null); rc=$?
 check "merge: a missing shard is refused" '[ $rc -eq 1 ] && printf "%s" "$err" | grep -q "shard 2/2 is missing"'
 err=$("$bin" batch merge s1.json s2.json --json s1.json 2>&1 >/dev/null); rc=$?
-check "merge: refuses to overwrite a shard summary" '[ $rc -eq 1 ] && printf "%s" "$err" | grep -q "refusing to overwrite"'
+check "merge: refuses to overwrite a shard summary" '[ $rc -eq 1 ] && printf "%s" "$err" | grep -q "is the summary .*s1.json.* to merge: refusing to overwrite it"'
 
 # A folder of scans: an entry per scan, named by its stem.
 err=$("$bin" batch scans -o maps 2>&1 >/dev/null); rc=$?
