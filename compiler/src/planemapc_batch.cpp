@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <set>
 #include <sstream>
 #include <thread>
 
@@ -18,6 +17,7 @@
 #include "batch_run.hpp"
 #include "batch_summary.hpp"
 #include "file_output.hpp"
+#include "planemap/common/one_line.hpp"
 #include "planemap/compiler/config_yaml.hpp"
 
 namespace fs = std::filesystem;
@@ -48,7 +48,7 @@ std::string entryLine(const BatchEntryResult& r, int finished, int total) {
   }
   char time[32];
   std::snprintf(time, sizeof time, " [%.2f s]", r.time_s);
-  return head + what + time;
+  return head + oneLine(what) + time;  // a path in a message may hold control characters
 }
 
 /// One file under two names (a link, "./x"): equivalent where both exist, else the same
@@ -123,83 +123,106 @@ int mergeMain(const BatchCommand& c) {
   return finish(merged, c, "batch merge");
 }
 
-int batchMain(const BatchCommand& c) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (c.sources.empty()) return fail("batch: give a manifest or a folder of scans (see --help)");
-  if (samePath(c.json_path, c.junit_path)) return fail("batch: --json and --junit name the same file '" + c.json_path + "'");
-  BatchShard shard;
-  if (!c.shard.empty()) {
-    const Status s = parseBatchShard(c.shard, &shard);
-    if (!s.ok()) return fail(s.message());
+/// The lines of a running batch: one per entry as it finishes (failed ones only, on stderr,
+/// when quiet); on a terminal also a status line of the entries running and the stage each
+/// has done, overwritten in place. Called under runBatch's lock.
+class Progress {
+ public:
+  Progress(bool quiet, std::size_t total) : quiet_(quiet), total_(total), tty_(!quiet && ::isatty(STDOUT_FILENO)) {
+    winsize ws{};
+    if (tty_ && ::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 20) columns_ = ws.ws_col;
   }
-  if (c.jobs < 0) return fail("-j " + std::to_string(c.jobs) + " is negative; try -j 1, or -j 0 for one per core");
-  // A bad --set would fail every entry: refused before anything is read.
-  for (const std::string& a : c.sets) {
-    CompilerConfig config;
-    const Status s = applyConfigOverride(a, &config);
-    if (!s.ok()) return fail(s.message());
+  bool tty() const { return tty_; }
+  void started(const std::string& name) {
+    running_[name] = "";
+    redraw();
   }
-  BatchSourceOptions options{c.output_dir, c.config_file, c.sets, c.checks};
-  std::vector<BatchEntry> all;
-  for (const std::string& source : c.sources) {
-    const Status s = loadBatchSource(source, options, &all);
-    if (!s.ok()) return fail(s.message());
+  void stage(const std::string& name, const StageReport& stage) {
+    running_[name] = stage.name;
+    redraw();
   }
-  Status s = finishBatchEntries(&all);
-  if (!s.ok()) return fail(s.message());
-  // A misspelt check fails the batch before anything is compiled.
-  std::set<std::string> seen_checks;
-  for (const BatchEntry& e : all) {
-    for (const std::string& text : e.checks) {
-      StoreyCheck check;
-      if (!seen_checks.insert(text).second) continue;
-      s = parseStoreyCheck(text, &check);
-      if (!s.ok()) return fail("entry '" + e.name + "': " + s.message());
-    }
-  }
-  const std::vector<BatchEntry> entries = selectBatchShard(all, shard);
-
-  BatchRunOptions run;
-  run.jobs = c.jobs == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : c.jobs;
-  run.force = c.force;
-  const bool tty = !c.quiet && ::isatty(STDOUT_FILENO);
-  winsize ws{};
-  const std::size_t columns = tty && ::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 20 ? ws.ws_col : 80;
-  std::map<std::string, std::string> running;  // entry -> the stage it finished last
-  auto status_line = [&](int finished) {
-    if (!tty || running.empty()) return;
-    std::string names;
-    for (const auto& [name, stage] : running) names += (names.empty() ? "" : ", ") + name + (stage.empty() ? "" : " (" + stage + " done)");
-    std::string line = "[" + std::to_string(finished) + "/" + std::to_string(entries.size()) + " done] running: " + names;
-    if (line.size() >= columns) line = line.substr(0, columns - 4) + "...";  // a wrapped line would not be overwritten
-    std::printf("%s", line.c_str());
-    std::fflush(stdout);
-  };
-  int finished_so_far = 0;
-  run.on_started = [&](const std::string& name) {
-    running[name] = "";
-    if (tty) std::printf("\r\033[K");
-    status_line(finished_so_far);
-  };
-  if (tty) {
-    run.on_stage = [&](const std::string& name, const StageReport& stage) {
-      running[name] = stage.name;
-      std::printf("\r\033[K");
-      status_line(finished_so_far);
-    };
-  }
-  run.on_finished = [&](const BatchEntryResult& r, int finished, int total) {
-    running.erase(r.name);
-    finished_so_far = finished;
-    if (tty) std::printf("\r\033[K");
-    if (!c.quiet) {
+  void finished(const BatchEntryResult& r, int finished, int total) {
+    running_.erase(r.name);
+    finished_ = finished;
+    clear();
+    if (!quiet_) {
       std::printf("%s\n", entryLine(r, finished, total).c_str());
     } else if (!r.passed()) {
       std::fprintf(stderr, "%s\n", entryLine(r, finished, total).c_str());
     }
-    status_line(finished);
+    redraw();
+  }
+
+ private:
+  void clear() {
+    if (tty_) std::printf("\r\033[K");
+  }
+  void redraw() {
+    clear();
+    if (tty_ && !running_.empty()) {
+      std::string line = "[" + std::to_string(finished_) + "/" + std::to_string(total_) + " done] running:";
+      for (const auto& [name, stage] : running_) line += (line.back() == ':' ? " " : ", ") + name + (stage.empty() ? "" : " (" + stage + " done)");
+      if (line.size() >= columns_) line = line.substr(0, columns_ - 4) + "...";  // a wrapped line would not be overwritten
+      std::printf("%s", line.c_str());
+    }
     std::fflush(stdout);
-  };
+  }
+
+  bool quiet_;
+  std::size_t total_;
+  bool tty_;
+  std::size_t columns_ = 80;
+  int finished_ = 0;
+  std::map<std::string, std::string> running_;  // entry -> the stage it has done last
+};
+
+/// Every entry of the sources, sorted, each refusal of a flag, manifest or check first.
+Status loadEntries(const BatchCommand& c, std::vector<BatchEntry>* all) {
+  if (c.sources.empty()) return Status(StatusCode::kInvalidArgument, "batch: give a manifest or a folder of scans (see --help)");
+  if (samePath(c.json_path, c.junit_path)) {
+    return Status(StatusCode::kInvalidArgument, "batch: --json and --junit name the same file '" + c.json_path + "'");
+  }
+  if (c.jobs < 0) return Status(StatusCode::kInvalidArgument, "-j " + std::to_string(c.jobs) + " is negative; try -j 1, or -j 0 for one per core");
+  // A bad --set would fail every entry: refused before anything is read.
+  for (const std::string& a : c.sets) {
+    CompilerConfig config;
+    const Status s = applyConfigOverride(a, &config);
+    if (!s.ok()) return s;
+  }
+  const BatchSourceOptions options{c.output_dir, c.config_file, c.sets, c.checks};
+  for (const std::string& source : c.sources) {
+    const Status s = loadBatchSource(source, options, all);
+    if (!s.ok()) return s;
+  }
+  const Status s = finishBatchEntries(all);
+  if (!s.ok()) return s;
+  // A misspelt check fails the batch before anything is compiled.
+  for (const BatchEntry& e : *all) {
+    for (const std::string& text : e.checks) {
+      StoreyCheck check;
+      const Status p = parseStoreyCheck(text, &check);
+      if (!p.ok()) return Status(p.code(), "entry '" + e.name + "': " + p.message());
+    }
+  }
+  return Status::Ok();
+}
+
+int batchMain(const BatchCommand& c) {
+  const auto t0 = std::chrono::steady_clock::now();
+  BatchShard shard;
+  Status s = c.shard.empty() ? Status::Ok() : parseBatchShard(c.shard, &shard);
+  std::vector<BatchEntry> all;
+  if (s.ok()) s = loadEntries(c, &all);
+  if (!s.ok()) return fail(s.message());
+  const std::vector<BatchEntry> entries = selectBatchShard(all, shard);
+
+  Progress progress(c.quiet, entries.size());
+  BatchRunOptions run;
+  run.jobs = c.jobs == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : c.jobs;
+  run.force = c.force;
+  run.on_started = [&](const std::string& name) { progress.started(name); };
+  if (progress.tty()) run.on_stage = [&](const std::string& name, const StageReport& r) { progress.stage(name, r); };
+  run.on_finished = [&](const BatchEntryResult& r, int finished, int total) { progress.finished(r, finished, total); };
   BatchSummary summary;
   summary.shard = shard;
   summary.entries_total = static_cast<int>(all.size());
