@@ -35,10 +35,14 @@ Status hashInputs(const std::vector<std::string>& inputs, std::vector<std::strin
     std::error_code ec;
     if (!fs::exists(path, ec)) return Status(StatusCode::kNotFound, path + ": no such file");
     if (fs::is_directory(path, ec)) return Status(StatusCode::kIoError, path + ": is a folder, not a cloud file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Status(StatusCode::kIoError, path + ": cannot be read");
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) return Status(StatusCode::kIoError, path + ": cannot be read");
+    // One read of the whole file (a character at a time through istreambuf_iterator took a
+    // third of an unchanged batch's time).
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : -1;
+    if (size < 0) return Status(StatusCode::kIoError, path + ": cannot be read");
+    std::string bytes(static_cast<std::size_t>(size), '\0');
+    in.seekg(0);
+    if (!in.read(bytes.data(), size)) return Status(StatusCode::kIoError, path + ": cannot be read");
     digests->push_back(sha256Hex(bytes));
   }
   return Status::Ok();
