@@ -118,7 +118,7 @@ TEST(BatchManifest, SortsAndRefusesRepeatedNamesAndOutputs) {
 TEST(BatchManifest, AFolderGivesAnEntryPerScan) {
   const fs::path dir = fs::temp_directory_path() / ("planemap_batch_folder_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  for (const char* f : {"b.pcd", "a.ply", "c.xyz", "notes.txt", "README.md"}) std::ofstream(dir / f) << "x";
+  for (const char* f : {"b.pcd", "a.ply", "c.XYZ", "notes.txt", "README.md"}) std::ofstream(dir / f) << "x";
   BatchSourceOptions options;
   std::vector<BatchEntry> entries;
   Status s = loadBatchSource(dir.string(), options, &entries);
@@ -130,7 +130,7 @@ TEST(BatchManifest, AFolderGivesAnEntryPerScan) {
   ASSERT_EQ(entries.size(), 3u);  // .txt and .md are not scans
   EXPECT_EQ(entries[0].name, "a");
   EXPECT_EQ(entries[0].output, "maps/a.pmap");
-  EXPECT_EQ(entries[2].inputs, (std::vector<std::string>{(dir / "c.xyz").string()}));
+  EXPECT_EQ(entries[2].inputs, (std::vector<std::string>{(dir / "c.XYZ").string()}));
   fs::remove_all(dir);
 }
 

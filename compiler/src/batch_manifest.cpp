@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -148,7 +149,7 @@ Status parseBatchManifest(const std::string& yaml_text, const std::string& sourc
         return bad(source, "unknown key '" + oneLine(key) + "' (known: output_dir, config, set, checks, entries)");
       }
     }
-    // The manifest's defaults; --output-dir and the manifest's config win over the other one.
+    // The manifest's defaults: --output-dir wins over its output_dir, its config over --config.
     std::string output_dir = options.output_dir, manifest_output_dir;
     BatchEntry defaults;
     defaults.config_file = options.config_file;
@@ -185,7 +186,8 @@ Status loadBatchSource(const std::string& path, const BatchSourceOptions& option
     }
     std::vector<fs::path> scans;
     for (fs::directory_iterator it(path, ec), end; !ec && it != end; it.increment(ec)) {
-      const std::string ext = it->path().extension().string();
+      std::string ext = it->path().extension().string();
+      for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));  // SCAN.PCD too, as the reader
       const auto& known = batchFolderExtensions();
       if (std::find(known.begin(), known.end(), ext) != known.end() && !it->is_directory(ec)) scans.push_back(it->path());
     }
