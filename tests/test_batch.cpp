@@ -322,6 +322,15 @@ TEST(BatchSummary, JsonRoundTrips) {
   EXPECT_EQ(back.entries[1].error, "b.pcd: PCD is truncated");
   EXPECT_EQ(batchSummaryJson(back), batchSummaryJson(s));
   EXPECT_FALSE(parseBatchSummaryJson("{\"format\": \"x\"}", "s.json", &back).ok());
+  // Keys of the wrong type are refusals, not exceptions.
+  for (const char* bad : {"[1]", "{\"format\": 3}", "{\"format\": \"planemapc-batch-summary\", \"format_version\": \"1\"}",
+                          "{\"format\": \"planemapc-batch-summary\", \"format_version\": 1, \"shard\": 2}",
+                          "{\"format\": \"planemapc-batch-summary\", \"format_version\": 1, \"shard\": {\"index\": 1, \"count\": 1}, "
+                          "\"entries_total\": 1, \"wall_s\": 1, \"entries\": [{\"name\": 1}]}"}) {
+    const Status refused = parseBatchSummaryJson(bad, "s.json", &back);
+    EXPECT_FALSE(refused.ok()) << bad;
+    EXPECT_EQ(refused.message().rfind("s.json: ", 0), 0u) << refused.message();
+  }
   EXPECT_NE(parseBatchSummaryJson("{", "s.json", &back).message().find("s.json: not JSON"), std::string::npos);
 }
 

@@ -181,12 +181,16 @@ std::string batchSummaryJson(const BatchSummary& summary) {
 Status parseBatchSummaryJson(const std::string& text, const std::string& source, BatchSummary* summary) {
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) return Status(StatusCode::kBadFormat, source + ": not JSON");
-  if (!j.is_object() || j.value("format", "") != kFormat) {
+  // value() throws on a key of another type: the tag and version are looked at by hand.
+  const auto format = j.is_object() ? j.find("format") : j.end();
+  if (!j.is_object() || format == j.end() || *format != kFormat) {
     return Status(StatusCode::kBadFormat, source + ": not a planemapc batch summary (no \"format\": \"" + kFormat + "\")");
   }
-  if (j.value("format_version", 0) != kFormatVersion) {
-    return Status(StatusCode::kUnsupportedVersion, source + ": summary format version " + j.value("format_version", nlohmann::json()).dump() +
-                                                       ", this build reads " + std::to_string(kFormatVersion));
+  const auto version = j.find("format_version");
+  if (version == j.end() || *version != kFormatVersion) {
+    return Status(StatusCode::kUnsupportedVersion,
+                  source + ": summary format version " + (version == j.end() ? std::string("missing") : oneLine(version->dump())) +
+                      ", this build reads " + std::to_string(kFormatVersion));
   }
   BatchSummary s;
   try {
