@@ -42,3 +42,14 @@ target_link_libraries(fuzz_config_yaml PRIVATE planemap::common yaml-cpp)
 target_compile_options(fuzz_config_yaml PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
 target_link_options(fuzz_config_yaml PRIVATE -fsanitize=fuzzer,address,undefined)
 planemap_set_warnings(fuzz_config_yaml)
+
+# planemapc batch's manifest and summary readers, compiled from their sources (yaml-cpp and
+# nlohmann-json the system's, uninstrumented).
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(fuzz_batch_inputs fuzz_batch_inputs.cpp ${PROJECT_SOURCE_DIR}/compiler/src/batch_manifest.cpp
+               ${PROJECT_SOURCE_DIR}/compiler/src/batch_summary.cpp)
+target_include_directories(fuzz_batch_inputs PRIVATE ${PROJECT_SOURCE_DIR}/compiler/src ${PROJECT_SOURCE_DIR}/compiler/include)
+target_link_libraries(fuzz_batch_inputs PRIVATE planemap::common yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_options(fuzz_batch_inputs PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_link_options(fuzz_batch_inputs PRIVATE -fsanitize=fuzzer,address,undefined)
+planemap_set_warnings(fuzz_batch_inputs)
