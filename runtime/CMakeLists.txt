@@ -22,6 +22,7 @@ planemap_add_library(runtime SHARED SOURCES
   src/symmetric_abs.cpp
   src/condensed_kkt.cpp
   src/condensed_aug_solver.cpp
+  src/mumps_lock.cpp
   src/ipopt_solve.cpp
   src/warm_start.cpp
   src/planner_config.cpp

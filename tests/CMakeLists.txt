@@ -118,6 +118,9 @@ if(TARGET planemap_runtime)
                       LIBS planemap::runtime planemap::compiler planemap_scenes)
     planemap_add_test(test_runtime_robustness SOURCES test_runtime_robustness.cpp compiled_scene.cpp plan_checks.cpp
                       LIBS planemap::runtime planemap::compiler planemap_scenes)
+    planemap_add_test(test_runtime_deadline SOURCES test_runtime_deadline.cpp compiled_scene.cpp plan_checks.cpp
+                      LIBS planemap::runtime planemap::compiler planemap_scenes)
+    target_include_directories(test_runtime_deadline PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
     add_test(NAME cli_planemap_plan COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plan_cli.sh"
              $<TARGET_FILE:planemap-plan> $<TARGET_FILE:planemapc> $<TARGET_FILE:planemap-scenes>
              "${PROJECT_SOURCE_DIR}/docs")

@@ -40,7 +40,8 @@ std::vector<double> gridDistances(const PlaneGrid& g, int from, double clearance
   return dist;
 }
 
-double gridShortestPath(const PlaneGrid& g, int from, int to, double clearance_m, std::vector<int>* cells) {
+double gridShortestPath(const PlaneGrid& g, int from, int to, double clearance_m, std::vector<int>* cells,
+                        const std::function<bool()>& stop) {
   const double inf = std::numeric_limits<double>::infinity();
   if (cells) cells->clear();
   if (from < 0 || to < 0 || static_cast<std::size_t>(from) >= g.size() || static_cast<std::size_t>(to) >= g.size()) return inf;
@@ -73,7 +74,9 @@ double gridShortestPath(const PlaneGrid& g, int from, int to, double clearance_m
   const int dr[8] = {-1, 1, 0, 0, -1, -1, 1, 1}, dc[8] = {0, 0, -1, 1, -1, 1, -1, 1};
   const double step[8] = {1, 1, 1, 1, M_SQRT2, M_SQRT2, M_SQRT2, M_SQRT2};
   double result = inf;
+  int expansions = 0;
   while (!open.empty()) {
+    if (stop && ++expansions % kGridSearchStopInterval == 0 && stop()) break;
     const int cell = open.top().second;
     open.pop();
     if (ws.settled[static_cast<std::size_t>(cell)]) continue;

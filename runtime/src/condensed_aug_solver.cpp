@@ -1,5 +1,7 @@
 #include "condensed_aug_solver.hpp"
 
+#include "mumps_lock.hpp"
+
 #include <IpAlgBuilder.hpp>
 #include <IpTripletHelper.hpp>
 
@@ -43,8 +45,18 @@ bool CondensedAugSystemSolver::Tags::operator==(const Tags& o) const {
 }
 
 CondensedAugSystemSolver::CondensedAugSystemSolver(std::vector<double> order_key, const CondensedKktConfig& config,
-                                                   KktSolverStats* stats)
-    : order_key_(std::move(order_key)), kkt_(config), stats_(stats ? stats : &own_stats_) {}
+                                                   KktSolverStats* stats, const PlanStop* stop, PlanStatus* waited_out)
+    : order_key_(std::move(order_key)),
+      kkt_(config),
+      stats_(stats ? stats : &own_stats_),
+      stop_(stop ? stop : &no_stop_),
+      waited_out_(waited_out ? waited_out : &own_waited_out_) {}
+
+CondensedAugSystemSolver::~CondensedAugSystemSolver() {
+  if (!IsValid(fallback_)) return;
+  const MumpsLock lock(no_stop_);
+  fallback_ = static_cast<Ipopt::StdAugSystemSolver*>(nullptr);
+}
 
 bool CondensedAugSystemSolver::InitializeImpl(const Ipopt::OptionsList& options, const std::string& prefix) {
   options_ = &options;
@@ -128,6 +140,11 @@ Ipopt::ESymSolverStatus CondensedAugSystemSolver::MultiSolve(
     std::vector<SmartPtr<Ipopt::Vector>>& sol_sV, std::vector<SmartPtr<Ipopt::Vector>>& sol_cV,
     std::vector<SmartPtr<Ipopt::Vector>>& sol_dV, bool check_NegEVals, Index numberOfNegEVals) {
   auto delegate = [&]() {
+    const MumpsLock lock(*stop_);
+    if (!lock.owns()) {
+      *waited_out_ = lock.stopped();
+      return Ipopt::SYMSOLVER_FATAL_ERROR;
+    }
     return fallback().MultiSolve(W, W_factor, D_x, delta_x, D_s, delta_s, J_c, D_c, delta_c, J_d, D_d, delta_d, rhs_xV,
                                  rhs_sV, rhs_cV, rhs_dV, sol_xV, sol_sV, sol_cV, sol_dV, check_NegEVals,
                                  numberOfNegEVals);

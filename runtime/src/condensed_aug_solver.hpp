@@ -5,6 +5,9 @@
 // fails (a zero pivot: the matrix needs pivoting or is singular) or a solve stays inaccurate
 // after refinement, that matrix goes to MUMPS (Ipopt's own augmented-system solver), which then
 // also answers Ipopt's inertia and singularity questions for it; the next matrix is tried again.
+// Every MUMPS call is made holding MumpsLock (mumps_lock.hpp): a solve whose stop condition
+// says stop while it waits for that lock fails the step (Ipopt then ends the solve) and says
+// why in *waited_out.
 #include <IpAugSystemSolver.hpp>
 #include <IpStdAugSystemSolver.hpp>
 #include <IpTNLPAdapter.hpp>
@@ -13,14 +16,19 @@
 #include <vector>
 
 #include "planemap/runtime/condensed_kkt.hpp"
+#include "planemap/runtime/plan_stop.hpp"
 
 namespace planemap::runtime {
 
 class CondensedAugSystemSolver : public Ipopt::AugSystemSolver {
  public:
   /// order_key: the elimination key of each TNLP variable (MsProblem::orderKey); the adapter
-  /// maps Ipopt's variables to them (set before the solve). stats may be null.
-  CondensedAugSystemSolver(std::vector<double> order_key, const CondensedKktConfig& config, KktSolverStats* stats);
+  /// maps Ipopt's variables to them (set before the solve). stats, stop and waited_out may be
+  /// null (no stop: the lock is waited for as long as it takes).
+  CondensedAugSystemSolver(std::vector<double> order_key, const CondensedKktConfig& config, KktSolverStats* stats,
+                           const PlanStop* stop = nullptr, PlanStatus* waited_out = nullptr);
+  /// Releases the MUMPS fallback holding MumpsLock (MUMPS' own clean-up takes Ipopt's mutex).
+  ~CondensedAugSystemSolver() override;
   void setAdapter(const Ipopt::TNLPAdapter* adapter) { adapter_ = adapter; }
 
   bool InitializeImpl(const Ipopt::OptionsList& options, const std::string& prefix) override;
@@ -55,6 +63,10 @@ class CondensedAugSystemSolver : public Ipopt::AugSystemSolver {
   CondensedKkt kkt_;
   KktSolverStats* stats_;
   KktSolverStats own_stats_;
+  PlanStop no_stop_;
+  const PlanStop* stop_;
+  PlanStatus own_waited_out_ = PlanStatus::kOk;
+  PlanStatus* waited_out_;
   const Ipopt::TNLPAdapter* adapter_ = nullptr;
   const Ipopt::OptionsList* options_ = nullptr;
   std::string prefix_;

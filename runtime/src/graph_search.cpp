@@ -1,6 +1,7 @@
 #include "planemap/runtime/graph_search.hpp"
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <algorithm>
 #include <map>
@@ -32,7 +33,21 @@ void appendCells(const Map& map, int plane, const std::vector<int>& cells, Searc
 }  // namespace
 
 PlanStatus searchPath(const Map& map, const Location& start, const Location& goal, const SearchConfig& config,
-                      SearchResult* result) {
+                      SearchResult* result, const PlanStop& stop) {
+  // The stop condition, looked at every kSearchStopInterval steps of a loop (`tick`) and every
+  // kGridSearchStopInterval expansions of an A*; once it has said stop it says so again
+  // (deadlines do not come back, a cancel flag stays set).
+  PlanStatus stopped = PlanStatus::kOk;
+  int steps = 0;
+  auto tick = [&]() {
+    if (stopped == PlanStatus::kOk && ++steps % kSearchStopInterval == 0) stopped = stop.check();
+    return stopped != PlanStatus::kOk;
+  };
+  const std::function<bool()> stop_astar = [&]() {
+    if (stopped == PlanStatus::kOk) stopped = stop.check();
+    return stopped != PlanStatus::kOk;
+  };
+  if ((stopped = stop.check()) != PlanStatus::kOk) return stopped;
   const double inf = std::numeric_limits<double>::infinity();
   const Plane& sp = map.planes[static_cast<std::size_t>(start.plane)];
   const Plane& gp = map.planes[static_cast<std::size_t>(goal.plane)];
@@ -53,25 +68,26 @@ PlanStatus searchPath(const Map& map, const Location& start, const Location& goa
   };
   std::vector<std::vector<Arc>> arcs(static_cast<std::size_t>(V + 2));
   for (const GraphEdge& e : map.edges) {
+    if (tick()) return stopped;
     arcs[static_cast<std::size_t>(e.vertex_a)].push_back({e.vertex_b, e.cost_m, e.plane});
     arcs[static_cast<std::size_t>(e.vertex_b)].push_back({e.vertex_a, e.cost_m, e.plane});
   }
   // From the start (and to the goal) on their planes: A* to every vertex of the plane (and
   // from the start to the goal if both are on one plane); each leg's cells are kept.
   auto astar = [&](const Plane& p, int from, int to, std::vector<int>* cells) {
-    return gridShortestPath(p.grid, from, to, config.clearance_m, cells);
+    return gridShortestPath(p.grid, from, to, config.clearance_m, cells, stop_astar);
   };
   std::map<int, std::vector<int>> start_legs, goal_legs;  // vertex -> cells (start -> vertex, goal -> vertex)
   auto connectEnd = [&](int node, int plane, int cell, bool incoming, std::map<int, std::vector<int>>* legs) {
     const Plane& p = map.planes[static_cast<std::size_t>(plane)];
-    for (int v = 0; v < V; ++v) {
+    for (int v = 0; v < V && !tick(); ++v) {
       const Connection& c = map.connections[static_cast<std::size_t>(map.vertices[static_cast<std::size_t>(v)].connection)];
       if (c.plane_a != plane && c.plane_b != plane) continue;
       const int vc = cellIndexOf(p, map.vertices[static_cast<std::size_t>(v)].position);
       if (vc < 0) continue;
       std::vector<int> cells;
       const double d = astar(p, cell, vc, &cells);
-      if (!std::isfinite(d)) continue;
+      if (!std::isfinite(d) || stopped != PlanStatus::kOk) continue;
       (*legs)[v] = std::move(cells);
       if (incoming) arcs[static_cast<std::size_t>(v)].push_back({node, d, plane});
       else arcs[static_cast<std::size_t>(node)].push_back({v, d, plane});
@@ -80,10 +96,11 @@ PlanStatus searchPath(const Map& map, const Location& start, const Location& goa
   connectEnd(S, start.plane, s_cell, false, &start_legs);
   connectEnd(G, goal.plane, g_cell, true, &goal_legs);
   std::vector<int> direct;
-  if (start.plane == goal.plane) {
+  if (start.plane == goal.plane && stopped == PlanStatus::kOk) {
     const double d = astar(sp, s_cell, g_cell, &direct);
     if (std::isfinite(d)) arcs[static_cast<std::size_t>(S)].push_back({G, d, start.plane});
   }
+  if (stopped != PlanStatus::kOk) return stopped;
   // Dijkstra over the plane graph.
   std::vector<double> dist(static_cast<std::size_t>(V + 2), inf);
   std::vector<int> prev(static_cast<std::size_t>(V + 2), -1), prev_plane(static_cast<std::size_t>(V + 2), -1);
@@ -92,6 +109,7 @@ PlanStatus searchPath(const Map& map, const Location& start, const Location& goa
   dist[static_cast<std::size_t>(S)] = 0.0;
   open.emplace(0.0, S);
   while (!open.empty()) {
+    if (tick()) return stopped;
     const auto [d, u] = open.top();
     open.pop();
     if (d > dist[static_cast<std::size_t>(u)] || u == G) continue;
@@ -133,6 +151,7 @@ PlanStatus searchPath(const Map& map, const Location& start, const Location& goa
       std::reverse(cells.begin(), cells.end());
     } else {  // vertex to vertex on one plane
       astar(p, from, to, &cells);
+      if (stopped != PlanStatus::kOk) return stopped;
     }
     appendCells(map, plane, cells, &out);
   }

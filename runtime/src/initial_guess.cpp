@@ -15,6 +15,22 @@ std::size_t u(int i) { return static_cast<std::size_t>(i); }
 
 double unwrapNear(double angle, double reference) { return reference + std::remainder(angle - reference, 2.0 * M_PI); }
 
+/// The stop condition looked at every kGuessStopInterval steps; once it has said stop it says
+/// so at every step.
+struct StopTicker {
+  const PlanStop& stop;
+  PlanStatus stopped = PlanStatus::kOk;
+  int steps = 0;
+  bool tick() {
+    if (stopped == PlanStatus::kOk && ++steps % kGuessStopInterval == 0) stopped = stop.check();
+    return stopped != PlanStatus::kOk;
+  }
+  bool now() {
+    if (stopped == PlanStatus::kOk) stopped = stop.check();
+    return stopped != PlanStatus::kOk;
+  }
+};
+
 /// A part's samples with the measure the knots are spread evenly in: travel in segment lengths
 /// plus turning in max_turn_per_segment_rad, so that a segment neither travels nor turns too far.
 struct Measured {
@@ -48,20 +64,23 @@ double roomAcross(const PlaneGrid& grid, const Vec2& p, double h, double reach) 
 /// barely wider than the safety distance allows): shorter segments there, whose clearance rows
 /// lie closer together, with knots where such a stretch begins and ends.
 Measured measure(std::vector<PathSample> samples, double segment_length, double max_turn, const PlaneGrid& grid,
-                 double narrow_clearance, double reach, double across, double narrow_length) {
+                 double narrow_clearance, double reach, double across, double narrow_length, StopTicker* ticker) {
   Measured m;
   m.samples = std::move(samples);
   const std::size_t n = m.samples.size();
   m.measure.assign(n, 0.0);
   m.room.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
+    if (ticker->tick()) return m;
     const double e = esdfBilinear(grid, m.samples[i].xy);
     m.room[i] = e >= narrow_clearance ? e : roomAcross(grid, m.samples[i].xy, m.samples[i].heading, across);
   }
   std::vector<bool> narrow(n, false);
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ticker->tick()) return m;
     for (std::size_t j = 0; j < n && !narrow[i]; ++j)
       narrow[i] = std::abs(m.samples[j].s - m.samples[i].s) <= reach && m.room[j] < narrow_clearance;
+  }
   for (std::size_t i = 1; i < n; ++i) {
     if (narrow[i] != narrow[i - 1]) m.samples[i].piece_start = true;
     const double len = narrow[i - 1] || narrow[i] ? std::min(segment_length, narrow_length) : segment_length;
@@ -204,14 +223,20 @@ void alignStairs(const Map& map, const PlannerConfig& config, GuessInput* in, st
 
 }  // namespace
 
-InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const PlannerConfig& config) {
+InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const PlannerConfig& config,
+                              const PlanStop& stop) {
   const OptimizerConfig& oc = config.optimizer;
+  StopTicker ticker{stop};
+  InitialGuess g;
+  auto stopped = [&]() {
+    g.stopped = ticker.stopped;
+    return g;
+  };
   const RobotLimits& rl = config.robot;
   GuessInput in = input;
   std::vector<std::vector<bool>> fixed;
   alignStairs(map, config, &in, &fixed);
   const std::size_t parts = in.planes.size();
-  InitialGuess g;
   g.eta = in.eta;
   DrivablePathConfig dc;
   dc.clearance_m = rl.safety_distance_m + oc.clearance_margin_m + oc.guess_extra_clearance_m;
@@ -221,9 +246,11 @@ InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const Pla
   double s_total = 0.0;
   double segments_so_far = 0.0;
   for (std::size_t p = 0; p < parts; ++p) {
+    if (ticker.now()) return stopped();
     const Plane& pl = map.planes[u(in.planes[p])];
     const double yaw_offset = planeYawOffset(pl.world_from_plane);
     std::vector<PathSample> path = drivablePath(pl.grid, in.polylines[p], dc, fixed[p]);
+    if (ticker.now()) return stopped();
     // Headings as θ (world-yaw-like), continuous from the knot before.
     const double shift = unwrapNear(path.front().heading + yaw_offset, theta) - (path.front().heading + yaw_offset);
     for (PathSample& ps : path) ps.heading += shift + yaw_offset;
@@ -270,7 +297,8 @@ InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const Pla
     const double seg_len = std::min(oc.segment_length_m, 0.8 * oc.max_segment_duration_s * V);
     const double target = rl.safety_distance_m + oc.clearance_margin_m;
     const Measured m = measure(std::move(path), seg_len, oc.max_turn_per_segment_rad, pl.grid, target,
-                               oc.narrow_floor_reach_m, oc.narrow_room_reach_m, oc.narrow_segment_length_m);
+                               oc.narrow_floor_reach_m, oc.narrow_room_reach_m, oc.narrow_segment_length_m, &ticker);
+    if (ticker.stopped != PlanStatus::kOk) return stopped();
     // Bound the problem before sizing anything from the measure (whose segment count would
     // overflow an int on a path of 1e12 m): at least one segment per unit of measure.
     segments_so_far += std::max(0.0, m.measure.back()) + static_cast<double>(oc.min_segments_per_plane);
@@ -286,6 +314,7 @@ InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const Pla
     // the check's tolerance, so that Ipopt has an interior there): a door whose best cells keep
     // exactly d_s leaves no point d_s + margin from both jambs.
     for (int j = 1; j <= n; ++j) {
+      if (ticker.tick()) return stopped();
       const double s0 = atMeasure(m, at[u(j - 1)]).p.s, s1 = atMeasure(m, at[u(j)]).p.s;
       const double reach = 0.5 * oc.narrow_floor_reach_m;  // within the short segments' stretch
       const double least = leastRoomBetween(m, s0 - reach, s1 + reach);

@@ -12,6 +12,7 @@
 
 #include "planemap/common/map.hpp"
 #include "planemap/runtime/ms_problem.hpp"
+#include "planemap/runtime/plan_stop.hpp"
 #include "planemap/runtime/planner_config.hpp"
 
 namespace planemap::runtime {
@@ -46,9 +47,18 @@ struct InitialGuess {
   /// Set when the route needs more than optimizer.max_segments segments (at least this many
   /// counted so far): the guess is then incomplete and no problem may be built from it.
   double too_many_segments = 0.0;
+  /// kTimedOut or kCancelled when the stop condition said stop while the guess was made (it is
+  /// then incomplete and no problem may be built from it).
+  PlanStatus stopped = PlanStatus::kOk;
 };
 
-InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const PlannerConfig& config);
+/// `stop` is checked per plane part and inside the loops over its path's samples and segments
+/// (every kGuessStopInterval steps).
+InitialGuess makeInitialGuess(const Map& map, const GuessInput& input, const PlannerConfig& config,
+                              const PlanStop& stop = {});
+
+/// Steps of the initial guess's loops between two looks at the stop condition.
+constexpr int kGuessStopInterval = 64;
 
 /// The NLP's variables from the guess.
 std::vector<double> initialPoint(const MsProblem& problem, const InitialGuess& guess);

@@ -23,9 +23,8 @@ using Ipopt::Number;
 
 class MsTnlp : public Ipopt::TNLP {
  public:
-  MsTnlp(const MsProblem& problem, const IpoptStart& start, std::chrono::steady_clock::time_point deadline,
-         bool exact_hessian)
-      : problem_(problem), start_(start), deadline_(deadline), exact_hessian_(exact_hessian) {}
+  MsTnlp(const MsProblem& problem, const IpoptStart& start, const PlanStop& stop, bool exact_hessian)
+      : problem_(problem), start_(start), stop_(stop), exact_hessian_(exact_hessian) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = problem_.numVariables();
@@ -88,11 +87,8 @@ class MsTnlp : public Ipopt::TNLP {
                              Number, Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
     last_inf_pr_ = inf_pr;
-    if (std::chrono::steady_clock::now() > deadline_) {
-      timed_out_ = true;
-      return false;
-    }
-    return true;
+    stopped_ = stop_.check();
+    return stopped_ == PlanStatus::kOk;
   }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l, const Number* z_u, Index m,
                          const Number*, const Number* lambda, Number obj, const Ipopt::IpoptData*,
@@ -117,13 +113,13 @@ class MsTnlp : public Ipopt::TNLP {
 
   const MsProblem& problem_;
   const IpoptStart& start_;
-  std::chrono::steady_clock::time_point deadline_;
+  const PlanStop& stop_;
   bool exact_hessian_;
   std::vector<double> x_, z_l_, z_u_, lambda_;
   double objective_ = 0.0;
   int iterations_ = 0;
   double last_inf_pr_ = 0.0;
-  bool timed_out_ = false;
+  PlanStatus stopped_ = PlanStatus::kOk;
   std::vector<double> at_x_, g_, jac_;  // evalConstraints' point and results
 };
 
@@ -134,7 +130,7 @@ const char* describe(Ipopt::ApplicationReturnStatus s) {
     case Ipopt::Infeasible_Problem_Detected: return "the constraints cannot all be met (Ipopt: infeasible problem)";
     case Ipopt::Search_Direction_Becomes_Too_Small: return "search direction became too small";
     case Ipopt::Diverging_Iterates: return "iterates diverged";
-    case Ipopt::User_Requested_Stop: return "stopped at the deadline";
+    case Ipopt::User_Requested_Stop: return "stopped at the deadline or cancelled";
     case Ipopt::Maximum_Iterations_Exceeded: return "iteration limit reached";
     case Ipopt::Maximum_CpuTime_Exceeded: return "CPU time limit reached";
     case Ipopt::Restoration_Failed: return "restoration phase failed";
@@ -147,12 +143,16 @@ const char* describe(Ipopt::ApplicationReturnStatus s) {
 }  // namespace
 
 IpoptOutcome solveWithIpopt(const MsProblem& problem, const IpoptStart& start, const OptimizerConfig& config,
-                            std::chrono::steady_clock::time_point deadline) {
+                            const PlanStop& stop) {
   IpoptOutcome out;
-  Ipopt::SmartPtr<MsTnlp> nlp = new MsTnlp(problem, start, deadline, config.exact_hessian);
+  PlanStatus mumps_wait = PlanStatus::kOk;  // set when the stop came while waiting for the MUMPS lock
+  Ipopt::SmartPtr<MsTnlp> nlp = new MsTnlp(problem, start, stop, config.exact_hessian);
   // No lock: Ipopt 3.14 is thread-safe as long as no Ipopt object is shared between threads
   // (each solve has its own application, NLP and solvers), and it serialises its calls into
-  // the sequential MUMPS (the fallback, or the solver with condensed_kkt off) itself.
+  // the sequential MUMPS (the fallback, or the solver with condensed_kkt off) itself, with a
+  // mutex of its own that cannot be waited on with a deadline. The condensed solver takes
+  // MumpsLock (timed, mumps_lock.hpp) before each of its MUMPS calls, so a thread waits there
+  // and sees its stop condition; with condensed_kkt off Ipopt's mutex is the only one.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", config.print_ipopt ? 5 : 0);
@@ -218,7 +218,8 @@ IpoptOutcome solveWithIpopt(const MsProblem& problem, const IpoptStart& start, c
     for (int i = 0; i < problem.numVariables(); ++i) keys[static_cast<std::size_t>(i)] = problem.orderKey(i);
     CondensedKktConfig kkt;
     kkt.pivot_tolerance = config.kkt_pivot_tolerance;
-    Ipopt::SmartPtr<CondensedAugSystemSolver> solver = new CondensedAugSystemSolver(std::move(keys), kkt, &out.kkt);
+    Ipopt::SmartPtr<CondensedAugSystemSolver> solver =
+        new CondensedAugSystemSolver(std::move(keys), kkt, &out.kkt, &stop, &mumps_wait);
     Ipopt::SmartPtr<Ipopt::TNLPAdapter> adapter = new Ipopt::TNLPAdapter(GetRawPtr(nlp), ConstPtr(app->Jnlst()));
     solver->setAdapter(GetRawPtr(adapter));
     Ipopt::SmartPtr<Ipopt::AlgorithmBuilder> builder = new Ipopt::AlgorithmBuilder(GetRawPtr(solver), "condensed");
@@ -227,7 +228,8 @@ IpoptOutcome solveWithIpopt(const MsProblem& problem, const IpoptStart& start, c
     status = app->OptimizeTNLP(nlp);
   }
   out.solved = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
-  out.timed_out = nlp->timed_out_;
+  out.stopped = nlp->stopped_ != PlanStatus::kOk ? nlp->stopped_ : mumps_wait;
+  out.stopped_at_mumps_lock = mumps_wait != PlanStatus::kOk;  // the wait for it is where the time went
   out.message = describe(status);
   out.iterations = nlp->iterations_;
   out.objective = nlp->objective_;

@@ -1,19 +1,23 @@
 #pragma once
 // Ipopt on an MsProblem: the exact (or limited-memory) Hessian, constraints held by Ipopt
 // itself (no penalty or augmented Lagrangian needed), the KKT systems by the condensed solver,
-// a wall-clock deadline checked every iteration.
+// the stop condition (deadline, cancel) checked every iteration and while waiting for MUMPS.
 #include <chrono>
 #include <string>
 #include <vector>
 
 #include "planemap/runtime/condensed_kkt.hpp"
 #include "planemap/runtime/ms_problem.hpp"
+#include "planemap/runtime/plan_stop.hpp"
 
 namespace planemap::runtime {
 
 struct IpoptOutcome {
   bool solved = false;      ///< converged (to tol, or to the acceptable level)
-  bool timed_out = false;   ///< stopped by the deadline
+  /// kTimedOut or kCancelled when the stop condition ended the solve (at an iteration, or while
+  /// waiting for the MUMPS lock); kOk otherwise.
+  PlanStatus stopped = PlanStatus::kOk;
+  bool stopped_at_mumps_lock = false;  ///< the stop came while waiting for the MUMPS lock
   std::string message;      ///< Ipopt's return status in words
   int iterations = 0;
   double objective = 0.0;
@@ -33,6 +37,6 @@ struct IpoptStart {
 
 /// Solves from x0. Thread-safe: solves on several threads run at once.
 IpoptOutcome solveWithIpopt(const MsProblem& problem, const IpoptStart& start, const OptimizerConfig& config,
-                            std::chrono::steady_clock::time_point deadline);
+                            const PlanStop& stop);
 
 }  // namespace planemap::runtime

@@ -1,5 +1,7 @@
 #include "planemap/runtime/plan_status.hpp"
 
+#include "planemap/runtime/plan_stop.hpp"
+
 namespace planemap::runtime {
 
 const char* toString(PlanStatus status) {
@@ -18,6 +20,10 @@ const char* toString(PlanStatus status) {
     case PlanStatus::kProblemTooLarge: return "problem_too_large";
   }
   return "unknown";
+}
+
+std::string stopMessage(PlanStatus status, const std::string& where) {
+  return (status == PlanStatus::kCancelled ? "cancelled " : "the deadline passed ") + where;
 }
 
 }  // namespace planemap::runtime

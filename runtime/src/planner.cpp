@@ -18,6 +18,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+std::string percent(double fraction) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.2f %%", 100.0 * fraction);
+  return buf;
+}
+
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -34,6 +40,13 @@ double threadCpuMs() {
 constexpr int kMaxRepairSolves = 3;
 
 Vec2 toPlane(const Plane& p, const Vec3& world) { return (p.world_from_plane.inverse() * world).head<2>(); }
+
+PlanStop stopOf(const Query& q) {
+  PlanStop stop;
+  stop.deadline = q.deadline;
+  stop.cancel = q.cancel;
+  return stop;
+}
 
 }  // namespace
 
@@ -77,8 +90,10 @@ PlanResult Planner::plan(const Query& q) const {
   auto fail = [&](PlanStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
+    result.decided_at = Clock::now();
     return result;
   };
+  const PlanStop stop = stopOf(q);
   if (map_.planes.empty()) return fail(PlanStatus::kInvalidInput, "the map has no planes");
   if (!q.start.position.allFinite() || !std::isfinite(q.start.yaw_rad) || !std::isfinite(q.start_v_mps) ||
       !std::isfinite(q.start_omega_radps))
@@ -87,7 +102,9 @@ PlanResult Planner::plan(const Query& q) const {
     return fail(PlanStatus::kInvalidInput, "the goal pose is not finite");
   const std::string absurd = absurdStartState(q, config_);
   if (!absurd.empty()) return fail(PlanStatus::kInvalidInput, absurd);
-  if (Clock::now() > q.deadline) return fail(PlanStatus::kTimedOut, "the deadline had passed before planning started");
+  if (const PlanStatus s = stop.check(); s != PlanStatus::kOk)
+    return fail(s, s == PlanStatus::kTimedOut ? "the deadline had passed before planning started"
+                                              : "cancelled before planning started");
 
   // Locate.
   auto t0 = Clock::now();
@@ -110,8 +127,10 @@ PlanResult Planner::plan(const Query& q) const {
   SearchConfig search_config;
   search_config.clearance_m = config_.robot.safety_distance_m;
   search_config.endpoint_clearance_m = config_.robot.endpoint_clearance_fraction * config_.robot.safety_distance_m;
-  const PlanStatus search_status = searchPath(map_, start, goal, search_config, &result.search);
+  const PlanStatus search_status = searchPath(map_, start, goal, search_config, &result.search, stop);
   result.timings.search_ms = msSince(t0);
+  if (search_status == PlanStatus::kTimedOut || search_status == PlanStatus::kCancelled)
+    return fail(search_status, stopMessage(search_status, "during the search"));
   if (search_status == PlanStatus::kStartOccupied)
     return fail(search_status, "the start is inside an obstacle or closer than the safety distance to one");
   if (search_status == PlanStatus::kGoalOccupied)
@@ -128,7 +147,7 @@ PlanResult Planner::plan(const Query& q) const {
   }
   if (search_status != PlanStatus::kOk) return fail(search_status, "no path");
   result.planes = result.search.planes;
-  if (Clock::now() > q.deadline) return fail(PlanStatus::kTimedOut, "the deadline passed during the search");
+  if (const PlanStatus s = stop.check(); s != PlanStatus::kOk) return fail(s, stopMessage(s, "during the search"));
 
   // The plane parts as polylines in their planes' frames.
   t0 = Clock::now();
@@ -172,18 +191,19 @@ PlanResult Planner::plan(const Query& q) const {
   guess_input.start_omega = spec.start_omega;
   guess_input.goal_yaw = q.goal.yaw_rad;
   const auto guess0 = Clock::now();
-  const InitialGuess guess = makeInitialGuess(map_, guess_input, config_);
+  const InitialGuess guess = makeInitialGuess(map_, guess_input, config_, stop);
   result.timings.guess_ms = msSince(guess0);
+  const PlanStatus after_guess = guess.stopped != PlanStatus::kOk ? guess.stopped : stop.check();
+  if (after_guess != PlanStatus::kOk) {
+    result.timings.optimize_ms = msSince(t0);
+    return fail(after_guess, stopMessage(after_guess, "while the initial guess was made"));
+  }
   if (guess.too_many_segments > 0.0) {
     char need[32];
     std::snprintf(need, sizeof(need), "%.3g", guess.too_many_segments);
     return fail(PlanStatus::kProblemTooLarge, std::string("the route would need at least ") + need +
                                                  " segments, above optimizer.max_segments = " +
                                                  std::to_string(config_.optimizer.max_segments));
-  }
-  if (Clock::now() > q.deadline) {
-    result.timings.optimize_ms = msSince(t0);
-    return fail(PlanStatus::kTimedOut, "the deadline passed while the initial guess was made");
   }
   spec.segments_per_part = guess.segments_per_part;
   spec.goal_theta = guess.goal_theta;
@@ -205,7 +225,7 @@ PlanResult Planner::replan(const Query& q, const PlanResult& previous) const {
   };
   if (!w || w->map != &map_ || previous.status != PlanStatus::kOk || !same(w->goal, q.goal) ||
       !q.start.position.allFinite() || !std::isfinite(q.start.yaw_rad) || !std::isfinite(q.start_v_mps) ||
-      !std::isfinite(q.start_omega_radps) || !absurdStartState(q, config_).empty() || Clock::now() > q.deadline)
+      !std::isfinite(q.start_omega_radps) || !absurdStartState(q, config_).empty() || stopOf(q).stopped())
     return plan(q);
   const auto t0 = Clock::now();
   const double cpu0 = threadCpuMs();
@@ -254,7 +274,8 @@ PlanResult Planner::replan(const Query& q, const PlanResult& previous) const {
   optimise(q, spec, from, &result);
   result.timings.optimize_ms = msSince(t0);
   result.timings.optimize_cpu_ms = threadCpuMs() - cpu0;
-  if (result.status != PlanStatus::kOk && result.status != PlanStatus::kTimedOut) {
+  if (result.status != PlanStatus::kOk && result.status != PlanStatus::kTimedOut &&
+      result.status != PlanStatus::kCancelled) {
     PlanResult cold = plan(q);  // the shifted solution did not end ok: from scratch
     cold.timings.optimize_ms += result.timings.optimize_ms;
     cold.timings.optimize_cpu_ms += result.timings.optimize_cpu_ms;
@@ -269,37 +290,39 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
   const OptimizerConfig& oc = config_.optimizer;
   const RobotLimits& rl = config_.robot;
   const std::size_t parts = spec.planes.size();
+  const PlanStop stop = stopOf(q);
   IpoptOutcome outcome;
   std::shared_ptr<const MsProblem> solved;  // the problem of the outcome, for a later replan
-  std::string timed_out_while = "during the optimisation";  // where the deadline passed
+  std::string timed_out_while = "during the optimisation";  // where the deadline passed (or the cancel came)
   // Solves from a starting point with the given rows and evaluates the result: end-of-part
-  // error, trajectory and its 50 Hz check. The deadline is checked after the problem is built
-  // and after its starting point is computed (Ipopt checks it every iteration); once it has
-  // passed nothing more is evaluated.
+  // error, trajectory and its 50 Hz check. The stop condition is checked after the problem is
+  // built and after its starting point is computed (Ipopt checks it every iteration and while
+  // waiting for the MUMPS lock); once it says stop nothing more is evaluated.
   auto solve = [&](const OptimizerConfig& rows, const std::vector<double>* x_start) {
     const auto build0 = Clock::now();
-    auto stop = [&](const char* where) {
+    auto halt = [&](PlanStatus why, const char* where) {
       result.timings.build_ms += msSince(build0);
       outcome.solved = false;
-      outcome.timed_out = true;
+      outcome.stopped = why;
       timed_out_while = where;
     };
-    if (Clock::now() > q.deadline) return stop("before the problem was built");
+    if (const PlanStatus s = stop.check(); s != PlanStatus::kOk) return halt(s, "before the problem was built");
     auto problem_ptr = std::make_shared<MsProblem>(map_, spec, rl, rows);
     const MsProblem& problem = *problem_ptr;
     result.segments = problem.numSegments();
     result.variables = problem.numVariables();
     result.constraints = problem.numConstraints();
-    if (Clock::now() > q.deadline) return stop("while the problem was built");
+    if (const PlanStatus s = stop.check(); s != PlanStatus::kOk) return halt(s, "while the problem was built");
     IpoptStart ipopt_start;
     if (x_start) ipopt_start.x = *x_start;
     else if (start.guess) ipopt_start.x = initialPoint(problem, *start.guess);
     else ipopt_start = shiftedPoint(*start.warm, *start.shift, *start.at, problem);
-    if (Clock::now() > q.deadline) return stop("while the problem's starting point was computed");
+    if (const PlanStatus s = stop.check(); s != PlanStatus::kOk)
+      return halt(s, "while the problem's starting point was computed");
     result.timings.build_ms += msSince(build0);
     const int earlier_iterations = outcome.iterations;
     const KktSolverStats earlier_kkt = outcome.kkt;
-    outcome = solveWithIpopt(problem, ipopt_start, rows, q.deadline);
+    outcome = solveWithIpopt(problem, ipopt_start, rows, stop);
     solved = problem_ptr;
     outcome.iterations += earlier_iterations;
     outcome.kkt.condensed_factorizations += earlier_kkt.condensed_factorizations;
@@ -307,7 +330,10 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
     outcome.kkt.solves += earlier_kkt.solves;
     outcome.kkt.refinements += earlier_kkt.refinements;
     outcome.kkt.max_relative_residual = std::max(outcome.kkt.max_relative_residual, earlier_kkt.max_relative_residual);
-    if (outcome.timed_out) return;  // the plan is timed out (or the first solution stands): no evaluation
+    if (outcome.stopped != PlanStatus::kOk) {  // the plan is stopped: no evaluation
+      timed_out_while = outcome.stopped_at_mumps_lock ? "while waiting for the MUMPS lock" : "during the optimisation";
+      return;
+    }
     std::vector<double> g(static_cast<std::size_t>(problem.numConstraints()));
     problem.constraints(outcome.x.data(), g.data(), nullptr);
     result.equality_error_m = 0.0;
@@ -337,11 +363,12 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
   // every node (or, already there, the intervals are doubled). The variables do not depend on
   // the intervals or the stride, so each solution carries over. Random building 2's yard_to_s2
   // kept 1.04 % inside d_s between the rows of its first repair (32 intervals), at every stop.
-  // If a repair solve does not finish (no convergence, or the deadline), the solution before
-  // it stands.
+  // If a repair solve does not converge, the solution before it stands (checked again below);
+  // if the deadline passes (or the cancel comes) during one, the plan is timed out (cancelled):
+  // the solution before it was checked, but a plan is never ok after its deadline.
   std::string repair_note;
   OptimizerConfig rows = oc;
-  for (int repair = 0; repair < kMaxRepairSolves && outcome.solved && !outcome.timed_out &&
+  for (int repair = 0; repair < kMaxRepairSolves && outcome.solved && outcome.stopped == PlanStatus::kOk &&
                        result.check.worstViolation() > oc.repair_tolerance;
        ++repair) {
     const bool clearance_crossed = 1.0 - result.check.min_esdf_ratio > oc.repair_tolerance;
@@ -353,8 +380,13 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
     const IpoptOutcome before_outcome = outcome;
     const std::shared_ptr<const MsProblem> before_solved = solved;
     solve(denser, &before_outcome.x);
-    if (!outcome.solved || outcome.timed_out) {
-      // The solution before stands, evaluated and within its deadline (checked below).
+    if (outcome.stopped != PlanStatus::kOk) {
+      timed_out_while = "during a repair solve (" + timed_out_while + "; the solution before it crossed " +
+                        before_result.check.worstName() + " by " + percent(before_result.check.worstViolation()) + ")";
+      break;
+    }
+    if (!outcome.solved) {
+      // The solution before stands, evaluated (its deadline is checked below).
       const int iterations = outcome.iterations;
       const KktSolverStats kkt = outcome.kkt;
       result = before_result;
@@ -378,11 +410,10 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
   auto fail = [&](PlanStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
+    result.decided_at = Clock::now();
   };
-  if (outcome.timed_out) {
-    return fail(PlanStatus::kTimedOut, "the deadline passed " + timed_out_while + " (" +
-                                           std::to_string(outcome.iterations) + " Ipopt iterations)");
-  }
+  const std::string iterations = " (" + std::to_string(outcome.iterations) + " Ipopt iterations)";
+  if (outcome.stopped != PlanStatus::kOk) return fail(outcome.stopped, stopMessage(outcome.stopped, timed_out_while) + iterations);
   // Where the last iterate is furthest from feasible: the shooting equalities (the trajectory
   // does not close) or the limits sampled at 50 Hz.
   auto furthest = [&]() {
@@ -402,6 +433,12 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
   else msg << "worst sampled constraint use " << (1.0 + result.check.worstViolation()) * 100.0 << "% (" << result.check.worstName() << ")";
   msg << repair_note;
   if (result.switch_gap_m > 0.01) msg << "; a plane switch jumps " << result.switch_gap_m << " m (a seam the map gives no meeting point on)";
+  // Never ok after the deadline or a cancel: the last solve ended in time, but evaluating and
+  // checking it (or a repair that did not converge) may have taken past it.
+  result.decided_at = Clock::now();
+  if (q.cancel && q.cancel->load()) return fail(PlanStatus::kCancelled, "cancelled while the solution was checked" + iterations);
+  if (result.decided_at > q.deadline)
+    return fail(PlanStatus::kTimedOut, "the deadline passed while the solution was checked" + iterations);
   result.status = PlanStatus::kOk;
   result.message = msg.str();
   auto warm = std::make_shared<WarmStart>();

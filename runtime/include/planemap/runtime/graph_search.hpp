@@ -7,6 +7,7 @@
 #include "planemap/common/map.hpp"
 #include "planemap/runtime/locate.hpp"
 #include "planemap/runtime/plan_status.hpp"
+#include "planemap/runtime/plan_stop.hpp"
 
 namespace planemap::runtime {
 
@@ -25,8 +26,14 @@ struct SearchResult {
 
 /// Fills `result`, or returns kStartOccupied, kGoalOccupied or kNoValidPath. The start and the
 /// goal are judged by the ESDF at their exact positions against endpoint_clearance_m, so a robot
-/// a little inside the clearance (drifted off its plan) can still replan out of it.
+/// a little inside the clearance (drifted off its plan) can still replan out of it. `stop` is
+/// checked inside every loop (the in-plane A* every kGridSearchStopInterval expansions, the
+/// vertices, edges and Dijkstra every kSearchStopInterval steps): once it says stop, the search
+/// returns its status (kTimedOut or kCancelled) and leaves `result` as it was.
 PlanStatus searchPath(const Map& map, const Location& start, const Location& goal, const SearchConfig& config,
-                      SearchResult* result);
+                      SearchResult* result, const PlanStop& stop = {});
+
+/// Steps of the search's graph loops between two looks at the stop condition.
+constexpr int kSearchStopInterval = 1024;
 
 }  // namespace planemap::runtime

@@ -11,7 +11,7 @@ enum class PlanStatus {
   kGoalOccupied,        ///< the goal lies in an obstacle or too close to one
   kNoValidPath,         ///< the start's and goal's planes are not connected
   kTimedOut,            ///< the deadline passed
-  kCancelled,
+  kCancelled,           ///< Query::cancel was set
   kOptimizationFailed,  ///< the optimiser did not converge (the message names the constraint furthest off and where)
   kConstraintViolated,  ///< it converged, but sampled at 50 Hz a limit is crossed by more than 1 % (which, where)
   kProblemTooLarge,     ///< the route would need more segments than optimizer.max_segments (refused before building the problem)

@@ -5,6 +5,7 @@
 //   planemap::runtime::Planner planner(map);                  // map must outlive the planner
 //   PlanResult r = planner.plan(query);                       // thread-safe, const
 //   if (r.status == PlanStatus::kOk) State s = r.trajectory.sample(t);
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <string>
@@ -16,6 +17,7 @@
 #include "planemap/runtime/graph_search.hpp"
 #include "planemap/runtime/ms_problem.hpp"
 #include "planemap/runtime/plan_status.hpp"
+#include "planemap/runtime/plan_stop.hpp"
 #include "planemap/runtime/planner_config.hpp"
 #include "planemap/runtime/trajectory.hpp"
 #include "planemap/runtime/trajectory_check.hpp"
@@ -32,8 +34,10 @@ struct Query {
   Pose goal;
   double start_v_mps = 0.0;         ///< current forward speed, for replanning while moving [m/s]
   double start_omega_radps = 0.0;   ///< current turn rate [rad/s]
-  /// The plan must be back by then; kTimedOut otherwise. Default: no deadline.
+  /// The plan must be back by then; kTimedOut otherwise (never ok after it). Default: no deadline.
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Optional: another thread sets it to stop the plan (kCancelled). It must outlive the call.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// Wall-clock time per stage [ms], and the optimisation's CPU time on the planning thread [ms]
@@ -68,6 +72,8 @@ struct PlanResult {
   double duration_s = 0.0;
   bool warm_started = false;      ///< Planner::replan started from the previous solution (else planned afresh)
   std::shared_ptr<const WarmStart> warm_start;  ///< this plan's solution, for Planner::replan (ok plans only)
+  /// When the status was decided (steady clock): an ok plan's is never after its deadline.
+  std::chrono::steady_clock::time_point decided_at{};
 };
 
 /// The config is valid: positive limits, even Simpson intervals, ratios in (0, 1].
@@ -77,6 +83,9 @@ class Planner {
  public:
   /// Throws planemap::Error for an invalid config (validatePlannerConfig).
   explicit Planner(const Map& map, PlannerConfig config = {});
+  /// The deadline and the cancel flag are looked at before each stage, inside the search's and
+  /// the initial guess's loops, at every Ipopt iteration and while waiting for the MUMPS lock; a
+  /// plan they stop is kTimedOut or kCancelled, its message saying where (plan_stop.hpp).
   PlanResult plan(const Query& query) const;
   /// Replans from query.start, the control loop's state on the way, towards the same goal as
   /// `previous` (an ok result of this planner): its solution, primal and multipliers, is shifted
