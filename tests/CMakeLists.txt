@@ -84,6 +84,14 @@ if(TARGET planemap_compiler)
     target_include_directories(planemap-bench-plan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(planemap-bench-plan PRIVATE planemap::runtime planemap::compiler planemap_scenes)
     planemap_set_warnings(planemap-bench-plan)
+    # The soak (docs/reliability.md): threads planning random queries with deadlines, cancels
+    # and replans, every ok result checked at 50 Hz; its short run is a test (no timing asserted).
+    add_executable(planemap-bench-soak bench/bench_soak.cpp)
+    target_link_libraries(planemap-bench-soak PRIVATE planemap::runtime planemap::compiler planemap_scenes)
+    planemap_set_warnings(planemap-bench-soak)
+    planemap_sanitize(planemap-bench-soak)
+    add_test(NAME RuntimeSoakShort COMMAND planemap-bench-soak --seconds 20 --threads 2 --check)
+    set_tests_properties(RuntimeSoakShort PROPERTIES TIMEOUT 300)
   endif()
 endif()
 

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <exception>
+#include <new>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -104,7 +106,9 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int benchMain(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   const std::string tmp = "/tmp/planemap-bench-" + std::to_string(getpid()) + ".pmap";
   std::printf("## Compile (planemapc)\n\nMedians of %d runs per row, each in its own process on this machine "
@@ -168,4 +172,18 @@ int main(int argc, char** argv) {
   }
   std::remove(tmp.c_str());
   return 0;
+}
+
+}  // namespace
+
+// Any exception becomes one line and exit status 1 (as in planemapc and planemap-plan).
+int main(int argc, char** argv) {
+  try {
+    return benchMain(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "planemap-bench-compile: error: out of memory\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "planemap-bench-compile: error: %s\n", e.what());
+  }
+  return 1;
 }

@@ -4,6 +4,8 @@
 //
 //   planemap-bench-generalise [COUNT] [--first SEED] [--no-plan] [--keep DIR] [--verbose]
 #include <algorithm>
+#include <exception>
+#include <new>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -28,7 +30,9 @@ double percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int benchMain(int argc, char** argv) {
   int count = 200;
   std::uint64_t first = 1;
   planemap::testing::SweepOptions options;
@@ -134,4 +138,18 @@ int main(int argc, char** argv) {
     std::printf("| %llu | %d | %s |\n", static_cast<unsigned long long>(scores[i].seed), scores[i].bad, scores[i].summary.c_str());
   }
   return 0;
+}
+
+}  // namespace
+
+// Any exception becomes one line and exit status 1 (as in planemapc and planemap-plan).
+int main(int argc, char** argv) {
+  try {
+    return benchMain(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "planemap-bench-generalise: error: out of memory\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "planemap-bench-generalise: error: %s\n", e.what());
+  }
+  return 1;
 }

@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <exception>
+#include <new>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -192,7 +194,9 @@ ReplanFigures replanLoop(const rt::Planner& planner, const rt::Query& q, int cyc
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int benchMain(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   const char* names[] = {"multilayer", "platform", "building", "planes", "spiral_stairs"};
   // `planemap-bench-plan N replan`: only the warm-replan loop on multilayer low_to_high, N replans
@@ -443,4 +447,18 @@ int main(int argc, char** argv) {
     std::printf("| 8 threads >= 1.6x one thread | %.2f, but the threads had only %.2f cores (load average %.1f) | not judged in this run |\n",
                 ratio, had, load);
   return 0;
+}
+
+}  // namespace
+
+// Any exception becomes one line and exit status 1 (as in planemapc and planemap-plan).
+int main(int argc, char** argv) {
+  try {
+    return benchMain(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "planemap-bench-plan: error: out of memory\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "planemap-bench-plan: error: %s\n", e.what());
+  }
+  return 1;
 }
