@@ -237,7 +237,8 @@ class Worker {
       tally.max_late_ms = std::max(tally.max_late_ms, late_ms);
       if (late_ms > 5.0) {
         ++tally.missed_deadline;
-        auto& [n, latest] = tally.late_by[std::string(rt::toString(r.status)) + " " + whereOf(r.message)];
+        const std::string where = whereOf(r.message);
+        auto& [n, latest] = tally.late_by[std::string(rt::toString(r.status)) + (where.empty() ? "" : " " + where)];
         ++n;
         latest = std::max(latest, late_ms);
       }
