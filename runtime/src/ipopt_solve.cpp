@@ -151,8 +151,9 @@ IpoptOutcome solveWithIpopt(const MsProblem& problem, const IpoptStart& start, c
   // (each solve has its own application, NLP and solvers), and it serialises its calls into
   // the sequential MUMPS (the fallback, or the solver with condensed_kkt off) itself, with a
   // mutex of its own that cannot be waited on with a deadline. The condensed solver takes
-  // MumpsLock (timed, mumps_lock.hpp) before each of its MUMPS calls, so a thread waits there
-  // and sees its stop condition; with condensed_kkt off Ipopt's mutex is the only one.
+  // MumpsLock (mumps_lock.hpp: it gives up at the deadline or a cancel) before each of its
+  // MUMPS calls, so a thread waits there and sees its stop condition; with condensed_kkt off
+  // Ipopt's mutex is the only one.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", config.print_ipopt ? 5 : 0);

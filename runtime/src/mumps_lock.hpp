@@ -11,8 +11,8 @@
 
 namespace planemap::runtime {
 
-/// Locks for the object's life, or gives up once `stop` says stop (a deadline is waited for
-/// exactly, a cancel flag is looked at every kMumpsLockPoll).
+/// Locks for the object's life, or gives up once `stop` says stop (tried again and the stop
+/// looked at every kMumpsLockPoll; without a deadline or a cancel flag it simply waits).
 class MumpsLock {
  public:
   explicit MumpsLock(const PlanStop& stop);
@@ -29,7 +29,7 @@ class MumpsLock {
   PlanStatus stopped_ = PlanStatus::kOk;
 };
 
-/// How often a thread waiting for the MUMPS lock looks at its cancel flag.
-constexpr std::chrono::milliseconds kMumpsLockPoll{1};
+/// How often a thread waiting for the MUMPS lock tries it again and looks at its stop.
+constexpr std::chrono::microseconds kMumpsLockPoll{100};
 
 }  // namespace planemap::runtime
