@@ -229,12 +229,19 @@ TEST(RuntimeDeadline, APlanWaitingForMumpsIsTimedOutAtItsDeadline) {
   Query q = queryOf(c.scene.queries.back());
   const PlanResult free_run = planner.plan(q);
   EXPECT_GT(free_run.kkt.fallback_factorizations, 0) << free_run.message;
-  PlanResult r;
-  {
+  // The lock is held by another thread (a mutex's owner may not try_lock it), until the plan
+  // is back; the deadline leaves the search and the guess seconds to reach the first MUMPS call.
+  std::atomic<bool> locked{false}, release{false};
+  std::thread holder([&] {
     const MumpsLock held{PlanStop{}};
-    q.deadline = Clock::now() + std::chrono::milliseconds(300);
-    r = planner.plan(q);
-  }
+    locked.store(true);
+    while (!release.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  });
+  while (!locked.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  q.deadline = Clock::now() + std::chrono::seconds(3);
+  const PlanResult r = planner.plan(q);
+  release.store(true);
+  holder.join();
   EXPECT_EQ(r.status, PlanStatus::kTimedOut) << r.message;
   EXPECT_NE(r.message.find("while waiting for the MUMPS lock"), std::string::npos) << r.message;
 }

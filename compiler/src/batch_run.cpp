@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <new>
 #include <sstream>
 #include <thread>
 
@@ -121,7 +122,16 @@ BatchEntryResult runEntry(const BatchEntry& entry, bool force, const StageCallba
   r.inputs = entry.inputs;
   r.output = entry.output;
   Map map;
-  const Status s = entryMap(entry, force, on_stage, &map, &r);
+  // A worker thread must not end the batch: what escapes one entry (a cloud too large for
+  // memory) fails that entry alone, and the others and the summaries still come.
+  Status s;
+  try {
+    s = entryMap(entry, force, on_stage, &map, &r);
+  } catch (const std::bad_alloc&) {
+    s = Status(StatusCode::kInvalidArgument, "out of memory compiling '" + entry.name + "'");
+  } catch (const std::exception& e) {
+    s = Status(StatusCode::kInternal, "compiling '" + entry.name + "' failed: " + e.what());
+  }
   if (s.ok()) {
     recordMap(entry, map, &r);
   } else {

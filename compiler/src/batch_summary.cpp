@@ -16,6 +16,8 @@ namespace {
 
 constexpr const char* kFormat = "planemapc-batch-summary";
 constexpr int kFormatVersion = 1;
+/// Shard counts, indices and entry totals a summary may state (merge sizes a table by the count).
+constexpr long long kMaxSummaryCount = 1000000;
 
 /// Seconds with millisecond resolution, as JUnit's time attributes carry them.
 double roundMs(double s) { return std::round(s * 1000.0) / 1000.0; }
@@ -194,9 +196,21 @@ Status parseBatchSummaryJson(const std::string& text, const std::string& source,
   }
   BatchSummary s;
   try {
-    s.shard.index = j.at("shard").at("index").get<int>();
-    s.shard.count = j.at("shard").at("count").get<int>();
-    s.entries_total = j.at("entries_total").get<int>();
+    // Whole numbers of a sane size only: a float out of int's range would be undefined, and a
+    // shard count sizes merge's table.
+    auto integer = [&](const nlohmann::json& v, const char* name, int* out) {
+      if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > kMaxSummaryCount) {
+        return Status(StatusCode::kBadFormat, source + ": " + name + " is " + oneLine(v.dump()) + ", not a whole number from 0 to " +
+                                                  std::to_string(kMaxSummaryCount));
+      }
+      *out = static_cast<int>(v.get<long long>());
+      return Status::Ok();
+    };
+    for (const Status& st : {integer(j.at("shard").at("index"), "shard.index", &s.shard.index),
+                             integer(j.at("shard").at("count"), "shard.count", &s.shard.count),
+                             integer(j.at("entries_total"), "entries_total", &s.entries_total)}) {
+      if (!st.ok()) return st;
+    }
     s.wall_s = j.at("wall_s").get<double>();
     for (const nlohmann::json& e : j.at("entries")) {
       BatchEntryResult r;

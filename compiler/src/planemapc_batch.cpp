@@ -196,6 +196,21 @@ Status loadEntries(const BatchCommand& c, std::vector<BatchEntry>* all) {
   }
   const Status s = finishBatchEntries(all);
   if (!s.ok()) return s;
+  // The summaries never overwrite what the batch reads or writes: a scan, a map, a manifest.
+  for (const std::string& out : {c.json_path, c.junit_path}) {
+    for (const std::string& source : c.sources) {
+      if (samePath(out, source)) return Status(StatusCode::kInvalidArgument, "batch: the summary '" + out + "' is the source '" + source + "': refusing to overwrite it");
+    }
+    for (const BatchEntry& e : *all) {
+      for (const std::string& in : e.inputs) {
+        if (samePath(out, in)) return Status(StatusCode::kInvalidArgument, "batch: the summary '" + out + "' is an input of entry '" + e.name + "': refusing to overwrite it");
+      }
+      if (samePath(out, e.output)) return Status(StatusCode::kInvalidArgument, "batch: the summary '" + out + "' is the map of entry '" + e.name + "'");
+      if (!e.config_file.empty() && samePath(out, e.config_file)) {
+        return Status(StatusCode::kInvalidArgument, "batch: the summary '" + out + "' is the config of entry '" + e.name + "'");
+      }
+    }
+  }
   // A misspelt check fails the batch before anything is compiled.
   for (const BatchEntry& e : *all) {
     for (const std::string& text : e.checks) {

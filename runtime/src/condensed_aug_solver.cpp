@@ -216,6 +216,9 @@ bool CondensedAugSystemSolver::IncreaseQuality() {
     ++stats_->fallback_factorizations;
     return true;
   }
+  // Without a fallback yet (its factorisation gave up at the MUMPS lock) there is nothing to
+  // improve; creating MUMPS here would do so outside the lock.
+  if (!IsValid(fallback_)) return false;
   return fallback().IncreaseQuality();
 }
 

@@ -138,10 +138,13 @@ struct Tally {
 
 /// Cancels set at given times, by one thread for all workers.
 struct Canceller {
+  // The mutex orders a slot's changes: the canceller cannot stamp a plan that has already
+  // come back (nor the next one, which the worker arms under the same lock).
   struct Slot {
-    std::atomic<bool> flag{false};
+    std::mutex m;
+    std::atomic<bool> flag{false};          // the plan's Query::cancel
     std::atomic<long long> at_ns{-1};       // when to set the flag (steady clock), -1: never
-    std::atomic<long long> set_at_ns{-1};   // when it was set
+    std::atomic<long long> set_at_ns{-1};   // when it was set (stamped after the flag, so never early)
   };
   explicit Canceller(int n) : slots(static_cast<std::size_t>(n)) {}
   std::vector<Slot> slots;
@@ -151,10 +154,11 @@ struct Canceller {
     while (!done.load()) {
       const long long now = Clock::now().time_since_epoch().count();
       for (Slot& s : slots) {
+        const std::lock_guard<std::mutex> lock(s.m);
         const long long at = s.at_ns.load();
         if (at >= 0 && now >= at && !s.flag.load()) {
-          s.set_at_ns.store(Clock::now().time_since_epoch().count());
           s.flag.store(true);
+          s.set_at_ns.store(Clock::now().time_since_epoch().count());
         }
       }
       std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -215,17 +219,24 @@ class Worker {
     const bool deadline = uniform(0, 1) < 0.8;
     if (deadline) q.deadline = t0 + std::chrono::microseconds(static_cast<long>(uniform(2e3, 200e3)));
     const bool cancel = uniform(0, 1) < 1.0 / 6.0;
-    slot_->flag.store(false);
-    slot_->set_at_ns.store(-1);
-    if (cancel) {
-      q.cancel = &slot_->flag;
-      slot_->at_ns.store((t0 + std::chrono::microseconds(static_cast<long>(uniform(0, 100e3)))).time_since_epoch().count());
-      ++tally.cancels_sent;
+    {
+      const std::lock_guard<std::mutex> lock(slot_->m);
+      slot_->flag.store(false);
+      slot_->set_at_ns.store(-1);
+      if (cancel) {
+        q.cancel = &slot_->flag;
+        slot_->at_ns.store((t0 + std::chrono::microseconds(static_cast<long>(uniform(0, 100e3)))).time_since_epoch().count());
+        ++tally.cancels_sent;
+      }
     }
     rt::PlanResult r = previous ? planner_.replan(q, *previous) : planner_.plan(q);
     const auto back = Clock::now();
-    slot_->at_ns.store(-1);
-    const long long cancelled_at = slot_->set_at_ns.load();
+    long long cancelled_at = -1;
+    {
+      const std::lock_guard<std::mutex> lock(slot_->m);
+      slot_->at_ns.store(-1);
+      cancelled_at = slot_->set_at_ns.load();
+    }
     const double plan_ms = std::chrono::duration<double, std::milli>(back - t0).count();
     tally.max_plan_ms = std::max(tally.max_plan_ms, plan_ms);
     (previous ? tally.replans : tally.plans) += 1;

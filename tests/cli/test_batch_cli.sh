@@ -72,6 +72,12 @@ check "--quiet prints nothing on success" '[ $rc -eq 0 ] && [ -z "$out" ]'
 "$bin" batch ok.yaml --check "storey 0 reaches storey 5" --json c.json --junit c.xml > c.log; rc=$?
 check "a check naming a storey the map lacks fails: exit 2" '[ $rc -eq 2 ] && grep -q "the map has 2 storeys" c.json && junit_ok c.xml 2 2'
 check "... and the maps were kept" '[ "$(js c.json "d[\"counts\"][\"up_to_date\"]")" = 2 ]'
+sum_before=$(cat ok.yaml maps/*.pmap | sha256sum)
+err=$("$bin" batch ok.yaml --json ok.yaml --junit o2.xml 2>&1); rc=$?
+check "a summary over the manifest is refused (exit 1), naming it" '[ $rc -eq 1 ] && echo "$err" | grep -q "ok.yaml"'
+err=$("$bin" batch ok.yaml --json j2.json --junit maps/planes.pmap 2>&1); rc=$?
+check "a summary over an entry's map is refused (exit 1), naming the entry" '[ $rc -eq 1 ] && echo "$err" | grep -q "entry .planes."'
+check "... and nothing was overwritten" '[ "$(cat ok.yaml maps/*.pmap | sha256sum)" = "$sum_before" ] && [ ! -e o2.xml ] && [ ! -e j2.json ]'
 # A robot that climbs no more than 10 deg takes neither the platform's ramp nor its stair.
 cat > steep.yaml <<'EOF'
 output_dir: steep
