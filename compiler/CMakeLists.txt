@@ -60,7 +60,7 @@ endif()
 
 # planemapc batch's logic (manifests, shards, the cache rule, summaries), apart from its CLI
 # glue so that tests/test_batch.cpp links it.
-add_library(planemap_batch STATIC src/batch_manifest.cpp src/batch_checks.cpp src/batch_run.cpp src/batch_summary.cpp)
+add_library(planemap_batch STATIC src/error_hints.cpp src/batch_manifest.cpp src/batch_checks.cpp src/batch_run.cpp src/batch_summary.cpp)
 target_include_directories(planemap_batch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(planemap_batch PUBLIC planemap_compiler PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 planemap_set_warnings(planemap_batch)

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "batch_checks.hpp"
+#include "error_hints.hpp"
 #include "planemap/common/map_io.hpp"
 #include "planemap/compiler/cloud_io.hpp"
 #include "planemap/compiler/config_yaml.hpp"
@@ -105,7 +106,7 @@ Status entryMap(const BatchEntry& entry, bool force, const StageCallback& on_sta
   CompileReport report;
   *map = Map{};
   s = compileFiles(entry.inputs, config, map, &report, on_stage);
-  if (!s.ok()) return s;
+  if (!s.ok()) return Status(s.code(), withCompileHint(s.message(), config, report));
   {
     const std::lock_guard<std::mutex> lock(mapFileMutex());
     s = writeMap(*map, entry.output);
@@ -163,11 +164,11 @@ Status batchEntryConfig(const BatchEntry& entry, CompilerConfig* config) {
     std::stringstream text;
     text << in.rdbuf();
     const Status s = applyConfigYaml(text.str(), entry.config_file, config);
-    if (!s.ok()) return s;
+    if (!s.ok()) return Status(s.code(), withConfigHint(s.message()));
   }
   for (const std::string& a : entry.sets) {
     const Status s = applyConfigOverride(a, config);
-    if (!s.ok()) return s;
+    if (!s.ok()) return Status(s.code(), withConfigHint(s.message()));
   }
   return Status::Ok();
 }

@@ -16,6 +16,7 @@
 #include "batch_manifest.hpp"
 #include "batch_run.hpp"
 #include "batch_summary.hpp"
+#include "error_hints.hpp"
 #include "file_output.hpp"
 #include "planemap/common/one_line.hpp"
 #include "planemap/compiler/config_yaml.hpp"
@@ -187,7 +188,7 @@ Status loadEntries(const BatchCommand& c, std::vector<BatchEntry>* all) {
   for (const std::string& a : c.sets) {
     CompilerConfig config;
     const Status s = applyConfigOverride(a, &config);
-    if (!s.ok()) return s;
+    if (!s.ok()) return Status(s.code(), withConfigHint(s.message()));
   }
   const BatchSourceOptions options{c.output_dir, c.config_file, c.sets, c.checks};
   for (const std::string& source : c.sources) {

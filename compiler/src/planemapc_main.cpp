@@ -13,7 +13,6 @@
 #include "planemap/common/map_io.hpp"
 #include "planemap/common/map_layout.hpp"
 #include "planemap/common/map_signature.hpp"
-#include "planemap/common/parameter_hint.hpp"
 #include "planemap/compiler/config_yaml.hpp"
 #include "planemap/compiler/pipeline.hpp"
 #include "planemap/compiler/render.hpp"
@@ -21,12 +20,15 @@
 #include "planemap/compiler/cloud_io.hpp"
 #include "file_output.hpp"
 #include "planemap/common/version_text.hpp"
+#include "error_hints.hpp"
 #include "planemapc_batch.hpp"
 #include "planemapc_diff.hpp"
 #include "planemapc_explain.hpp"
 #include "planemap/common/guarded_main.hpp"
 
 namespace pc = planemap::compiler;
+using pc::withCompileHint;
+using pc::withConfigHint;
 using planemap::Status;
 
 namespace {
@@ -49,31 +51,6 @@ double safeAreaM2(const planemap::Plane& p) {
 }
 
 nlohmann::json vec3(const planemap::Vec3& v) { return {v.x(), v.y(), v.z()}; }
-
-/// A config error with the parameter to change and a value to try (the default of the key it
-/// names, or the nearest key to an unknown one).
-std::string withConfigHint(const std::string& message) {
-  std::vector<planemap::ParameterDefault> params;
-  for (const pc::ParameterInfo& p : pc::compilerParameters()) params.push_back({p.key, p.default_value});
-  return message + planemap::parameterHint(message, params, planemap::setFlag, "'planemapc config' lists every key");
-}
-
-/// A compile failure a parameter can fix, with that parameter and a value to try.
-std::string withCompileHint(const std::string& message, const pc::CompilerConfig& config, const pc::CompileReport& report) {
-  auto starts = [&](const char* prefix) { return message.rfind(prefix, 0) == 0; };
-  if (starts("no traversable surface found"))
-    return message + "; for smaller planes try --set classify.min_plane_area_m2=" + fmtNum(config.classify.min_plane_area_m2 / 4) +
-           ", for a tilted scan --up x,y,z";
-  // Only where the filters took the points: a cloud that never had enough gains nothing.
-  if (starts("preanalyse: fewer than") &&
-      report.input_points - report.non_finite_dropped > static_cast<std::size_t>(std::max(10, config.preanalyse.graph_neighbours + 1)))
-    return message + "; for a small or sparse cloud try --set preanalyse.voxel_size_m=" + fmtNum(config.preanalyse.voxel_size_m / 2);
-  if (starts("rasterise:") && message.find("grid.resolution_m") != std::string::npos)
-    return message + ", e.g. --set grid.resolution_m=" + fmtNum(config.grid.resolution_m * 2);
-  if (starts("no traversable surface left after dropping ceilings"))
-    return message + "; if floors were taken for ceilings try --set ceilings.below_ratio=" + fmtNum(config.ceilings.below_ratio * 3);
-  return message;
-}
 
 /// The defaults, then the YAML file if given, then each --set in order.
 Status loadConfig(const std::string& config_file, const std::vector<std::string>& sets, pc::CompilerConfig* config) {

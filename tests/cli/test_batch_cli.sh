@@ -78,6 +78,8 @@ check "a summary over the manifest is refused (exit 1), naming it" '[ $rc -eq 1 
 err=$("$bin" batch ok.yaml --json j2.json --junit maps/planes.pmap 2>&1); rc=$?
 check "a summary over an entry's map is refused (exit 1), naming the entry" '[ $rc -eq 1 ] && echo "$err" | grep -q "entry .planes."'
 check "... and nothing was overwritten" '[ "$(cat ok.yaml maps/*.pmap | sha256sum)" = "$sum_before" ] && [ ! -e o2.xml ] && [ ! -e j2.json ]'
+err=$("$bin" batch ok.yaml --json h.json --junit h.xml --set grid.resolutoin_m=0.2 2>&1); rc=$?
+check "a misspelt --set names the key meant and a value to try (exit 1)" '[ $rc -eq 1 ] && echo "$err" | grep -q "did you mean .grid.resolution_m.? e.g. --set grid.resolution_m="'
 # A robot that climbs no more than 10 deg takes neither the platform's ramp nor its stair.
 cat > steep.yaml <<'EOF'
 output_dir: steep
