@@ -23,7 +23,7 @@ planemap_set_warnings(fuzz_write_seeds)
 add_executable(fuzz_cloud_reader fuzz_cloud_reader.cpp ${PROJECT_SOURCE_DIR}/compiler/src/cloud_io.cpp
                ${PROJECT_SOURCE_DIR}/compiler/src/sha256.cpp)
 target_include_directories(fuzz_cloud_reader PRIVATE ${PROJECT_SOURCE_DIR}/compiler/include)
-target_link_libraries(fuzz_cloud_reader PRIVATE planemap::common)
+target_link_libraries(fuzz_cloud_reader PRIVATE planemap::common planemap::crypto)
 target_compile_options(fuzz_cloud_reader PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
 target_link_options(fuzz_cloud_reader PRIVATE -fsanitize=fuzzer,address,undefined)
 planemap_set_warnings(fuzz_cloud_reader)
