@@ -1,6 +1,7 @@
 // Whole-file helpers of the map I/O (see map_bytes.hpp): key files, signing and the trusted
-// load read whole files and replace them atomically.
+// load read whole files, and every writer of a whole file replaces it atomically here.
 #include "map_bytes.hpp"
+#include "planemap/common/file_write.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -44,6 +45,10 @@ Status readWholeFile(const std::string& path, long max_bytes, const char* limit,
   return Status::Ok();
 }
 
+}  // namespace planemap::detail
+
+namespace planemap {
+
 Status writeFileAtomically(const std::string& path, const std::string& bytes, mode_t mode, bool overwrite) {
   const std::string tmp = path + ".tmp" + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, mode);
@@ -81,4 +86,4 @@ Status writeFileAtomically(const std::string& path, const std::string& bytes, mo
   return Status::Ok();
 }
 
-}  // namespace planemap::detail
+}  // namespace planemap

@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "map_bytes.hpp"
+#include "planemap/common/file_write.hpp"
 #include "planemap/crypto/ed25519.hpp"
 #include "planemap/crypto/sha256.hpp"
 
@@ -138,10 +139,10 @@ Status generateKeyFiles(const std::string& secret_path, const std::string& publi
   if (!crypto::randomSeed(&key.seed)) return Status(StatusCode::kInternal, "libsodium cannot initialise (no random source)");
   const PublicKey pub = key.publicKey();
   std::string secret_text = std::string(kSecretTag) + " " + toHex(key.seed.data(), key.seed.size()) + "\n";
-  Status s = detail::writeFileAtomically(secret_path, secret_text, 0600, overwrite);
+  Status s = writeFileAtomically(secret_path, secret_text, 0600, overwrite);
   crypto::wipe(secret_text.data(), secret_text.size());
   if (!s.ok()) return s;
-  s = detail::writeFileAtomically(public_path, std::string(kPublicTag) + " " + toHex(pub.data(), pub.size()) + "\n", 0644,
+  s = writeFileAtomically(public_path, std::string(kPublicTag) + " " + toHex(pub.data(), pub.size()) + "\n", 0644,
                                   overwrite);
   if (!s.ok()) return s;
   if (made) *made = pub;
@@ -230,7 +231,7 @@ Status signMapFile(const std::string& path, const SecretKey& key, const MapLimit
   std::memcpy(b + kSigAt, sig.data(), sig.size());
   struct stat st {};
   const mode_t mode = ::stat(path.c_str(), &st) == 0 ? (st.st_mode & 07777) : 0644;
-  return detail::writeFileAtomically(path, bytes, mode, true);
+  return writeFileAtomically(path, bytes, mode, true);
 }
 
 namespace detail {

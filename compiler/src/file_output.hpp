@@ -3,6 +3,7 @@
 // half-written picture, export or report (internal to the compiler library).
 #include <string>
 
+#include "planemap/common/file_write.hpp"
 #include "planemap/common/status.hpp"
 
 namespace cv {
@@ -11,8 +12,8 @@ class Mat;
 
 namespace planemap::compiler {
 
-/// Writes `bytes` to `path` atomically.
-Status writeFileAtomically(const std::string& path, const std::string& bytes);
+using planemap::writeFileAtomically;  // bytes: planemap/common/file_write.hpp
+
 /// Writes `image` as PNG to `path` atomically.
 Status writePngAtomically(const std::string& path, const cv::Mat& image);
 

@@ -7,34 +7,16 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "planemap/common/file_write.hpp"
 #include "scene.hpp"
 
 namespace planemap::scenes {
 namespace {
 
 Status writeAtomically(const std::string& path, const std::string& header, const void* data, std::size_t bytes) {
-  namespace fs = std::filesystem;
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Status(StatusCode::kIoError, "cannot write '" + path + "'");
-    out.write(header.data(), static_cast<std::streamsize>(header.size()));
-    if (bytes) out.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      return Status(StatusCode::kIoError, "cannot write '" + path + "' (disk full?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    return Status(StatusCode::kIoError, "cannot move '" + tmp + "' to '" + path + "'");
-  }
-  return Status::Ok();
+  std::string file = header;
+  if (bytes) file.append(static_cast<const char*>(data), bytes);
+  return writeFileAtomically(path, file);
 }
 
 nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }

@@ -17,6 +17,7 @@
 #include "planemap/runtime/speed_limit.hpp"
 #include "planemap/common/version_text.hpp"
 #include "planner_config_yaml.hpp"
+#include "planemap/common/file_write.hpp"
 #include "planemap/common/guarded_main.hpp"
 
 namespace rt = planemap::runtime;
@@ -91,23 +92,7 @@ Status writeTrajectory(const rt::PlanResult& plan, const planemap::Map& map, con
                           {"search_path", search}, {"samples", samples}}.dump(1)
         << '\n';
   }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
-    f << out.str();
-    f.flush();
-    if (!f.good()) {
-      f.close();
-      std::remove(tmp.c_str());
-      return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Status(planemap::StatusCode::kIoError, "cannot write '" + path + "'");
-  }
-  return Status::Ok();
+  return planemap::writeFileAtomically(path, out.str());
 }
 
 /// A config error with the parameter to change and a value to try.

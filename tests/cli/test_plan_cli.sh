@@ -48,7 +48,7 @@ expect_error() {  # name, expected exit, expected text, args...
   check "$name: exit $want" '[ $rc -eq $want ]'
   check "$name: names the cause ($text)" 'printf "%s" "$err" | grep -q -- "$text"'
   [ "$want" = 1 ] && check "$name: one line" '[ $(printf "%s\n" "$err" | wc -l) -eq 1 ]'
-  check "$name: no trajectory file" '[ ! -e "$dir/out.csv" ] && [ ! -e "$dir/out.csv.tmp" ]'
+  check "$name: no trajectory file" '[ ! -e "$dir/out.csv" ] && [ -z "$(ls "$dir" | grep "out.csv.tmp")" ]'
 }
 expect_error "missing map" 1 "no such file" "$dir/nope.pmap" "${Q[@]}"
 head -c 3000 "$dir/p.pmap" > "$dir/cut.pmap"
