@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "planemap/common/guarded_main.hpp"
 #include "sweep_eval.hpp"
 
 namespace {
@@ -40,15 +41,26 @@ int benchMain(int argc, char** argv) {
   std::string worst_dir;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--first" && i + 1 < argc) first = std::stoull(argv[++i]);
-    else if (a == "--no-plan") options.plan = false;
+    if (a == "--first" && i + 1 < argc) {
+      const std::string v = argv[++i];
+      if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || v.size() > 18) {
+        std::fprintf(stderr, "planemap-bench-generalise: error: --first takes a seed (a whole number), not '%s'\n", v.c_str());
+        return 2;
+      }
+      first = std::stoull(v);
+    } else if (a == "--no-plan") options.plan = false;
     else if (a == "--keep" && i + 1 < argc) options.keep_dir = argv[++i];
     else if (a == "--worst" && i + 1 < argc) worst_dir = argv[++i];
     else if (a == "--verbose") verbose = true;
     else if (a == "--help") {
       std::printf("usage: planemap-bench-generalise [COUNT] [--first SEED] [--no-plan] [--keep DIR] [--worst FILE] [--verbose]\n");
       return 0;
-    } else count = std::stoi(a);
+    } else if (!a.empty() && a.find_first_not_of("0123456789") == std::string::npos && a.size() < 7) {
+      count = std::stoi(a);
+    } else {
+      std::fprintf(stderr, "planemap-bench-generalise: error: unknown argument '%s' (see --help)\n", a.c_str());
+      return 2;
+    }
   }
   planemap::testing::SweepTotals totals;
   std::map<std::string, std::vector<std::string>> causes;  // cause -> "seed N: detail"
@@ -144,12 +156,8 @@ int benchMain(int argc, char** argv) {
 
 // Any exception becomes one line and exit status 1 (as in planemapc and planemap-plan).
 int main(int argc, char** argv) {
-  try {
-    return benchMain(argc, argv);
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "planemap-bench-generalise: error: out of memory\n");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "planemap-bench-generalise: error: %s\n", e.what());
-  }
-  return 1;
+  return planemap::guardedMain(benchMain, [](const char* why) {
+    std::fprintf(stderr, "planemap-bench-generalise: error: %s\n", why);
+    return 1;
+  }, argc, argv);
 }

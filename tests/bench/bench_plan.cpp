@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "planemap/common/guarded_main.hpp"
 #include "planemap/common/map_io.hpp"
 #include "planemap/compiler/pipeline.hpp"
 #include "planemap/runtime/planner.hpp"
@@ -453,12 +454,8 @@ int benchMain(int argc, char** argv) {
 
 // Any exception becomes one line and exit status 1 (as in planemapc and planemap-plan).
 int main(int argc, char** argv) {
-  try {
-    return benchMain(argc, argv);
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "planemap-bench-plan: error: out of memory\n");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "planemap-bench-plan: error: %s\n", e.what());
-  }
-  return 1;
+  return planemap::guardedMain(benchMain, [](const char* why) {
+    std::fprintf(stderr, "planemap-bench-plan: error: %s\n", why);
+    return 1;
+  }, argc, argv);
 }
