@@ -436,9 +436,10 @@ void Planner::optimise(const Query& q, const MsProblemSpec& spec, const Start& s
   // Never ok after the deadline or a cancel: the last solve ended in time, but evaluating and
   // checking it (or a repair that did not converge) may have taken past it.
   result.decided_at = Clock::now();
-  if (q.cancel && q.cancel->load()) return fail(PlanStatus::kCancelled, "cancelled while the solution was checked" + iterations);
-  if (result.decided_at > q.deadline)
-    return fail(PlanStatus::kTimedOut, "the deadline passed while the solution was checked" + iterations);
+  const PlanStatus late = q.cancel && q.cancel->load()       ? PlanStatus::kCancelled
+                          : result.decided_at > q.deadline ? PlanStatus::kTimedOut
+                                                           : PlanStatus::kOk;
+  if (late != PlanStatus::kOk) return fail(late, stopMessage(late, "while the solution was checked") + iterations);
   result.status = PlanStatus::kOk;
   result.message = msg.str();
   auto warm = std::make_shared<WarmStart>();

@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "planemap/common/guarded_main.hpp"
 #include "planemap/compiler/pipeline.hpp"
 #include "planemap/runtime/locate.hpp"
 #include "planemap/runtime/planner.hpp"
@@ -358,17 +359,16 @@ int soak(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  auto run = [](int n, char** args) {
     Options o;
-    if (!parse(argc, argv, &o)) {
+    if (!parse(n, args, &o)) {
       std::fprintf(stderr, "usage: planemap-bench-soak [--seconds S] [--threads N] [--seed K] [--scene NAME] [--check]\n");
       return 2;
     }
     return soak(o);
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "planemap-bench-soak: error: out of memory\n");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "planemap-bench-soak: error: %s\n", e.what());
-  }
-  return 1;
+  };
+  return planemap::guardedMain(run, [](const char* why) {
+    std::fprintf(stderr, "planemap-bench-soak: error: %s\n", why);
+    return 1;
+  }, argc, argv);
 }
